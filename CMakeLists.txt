@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(epobvh VERSION 0.1.0 DESCRIPTION "EPO-aware BVH builders and metrics" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(EPOBVH_BUILD_TESTS "Build the test suite" ON)
+option(EPOBVH_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+set(EPOBVH_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH
+    "Real scenes for benchmarks and the tests that skip without them")
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(EpobvhDependencies)
+include(EpobvhLibrary)
+
+add_subdirectory(core)
+add_subdirectory(builder)
+add_subdirectory(metrics)
+add_subdirectory(fit)
+add_subdirectory(experiments)
+add_subdirectory(cli)
+
+# The umbrella target a renderer links: everything but the CLI.
+add_library(epobvh INTERFACE)
+add_library(epobvh::epobvh ALIAS epobvh)
+target_link_libraries(epobvh INTERFACE epobvh_core epobvh_builder epobvh_metrics epobvh_fit
+                                       epobvh_experiments)
+
+include(EpobvhInstall)
+
+if(EPOBVH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EPOBVH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

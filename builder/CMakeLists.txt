@@ -1,0 +1,3 @@
+epobvh_add_library(builder
+  PUBLIC epobvh::core
+  PRIVATE embree fmt::fmt)

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <cstdint>
+
+#include "epobvh/core/cost.h"
+
+namespace epobvh {
+
+// Options shared by every builder, with the same names as the CLI flags. A builder ignores what it
+// has no use for (the Embree builders use no bins, `median` no costs).
+struct BuildOptions {
+  CostConstants cost;  // --ct, --ci
+  int max_leaf = 4;    // --max-leaf: a leaf never holds more references
+  int min_leaf = 1;    // --min-leaf: nodes this small become leaves without a split search
+  int bins = 32;       // --bins
+  double alpha = 0.0;  // --alpha: the EPO weight of the `epo` builder's split cost
+  int threads = 0;     // --threads: 0 = all cores; trees are identical for every value
+  std::uint64_t seed = 1;  // --seed
+};
+
+}  // namespace epobvh

@@ -1,0 +1,5 @@
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(epobvh_cli ${cli_sources})
+set_target_properties(epobvh_cli PROPERTIES OUTPUT_NAME epobvh RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(epobvh_cli PRIVATE epobvh::experiments CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_options(epobvh_cli PRIVATE -Wall -Wextra -ffp-contract=off)

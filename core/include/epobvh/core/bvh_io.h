@@ -1,0 +1,21 @@
+#pragma once
+// Reading and writing trees in the versioned little-endian .bvh format of docs/bvh-format.md.
+
+#include <cstdint>
+#include <string>
+
+#include "epobvh/core/bvh.h"
+
+namespace epobvh {
+
+struct BvhFile {
+  Bvh bvh;
+  std::uint64_t scene_fingerprint = 0;  // fingerprint() of the scene's triangles
+  std::string builder;                  // the builder's name and options, for people
+};
+
+void write_bvh(const std::string& path, const BvhFile& file);
+// Throws InputError naming the file and the byte offset on a malformed or truncated file.
+BvhFile read_bvh(const std::string& path);
+
+}  // namespace epobvh

@@ -1,0 +1,44 @@
+#pragma once
+// Clipping a triangle against an axis-aligned box (Sutherland-Hodgman against the six slabs). It is
+// the geometric kernel of exact EPO, of Embree's splitPrimitive callback and of spatial splits. It
+// runs in double precision: clipping float data in float loses the 1e-6 relative accuracy that the
+// EPO tests demand on sliver triangles.
+
+#include <array>
+
+#include "epobvh/core/triangle.h"
+
+namespace epobvh {
+
+// A convex polygon; a triangle clipped by six planes has at most 9 corners.
+struct Polygon {
+  std::array<Vec3d, 9> v;
+  int n = 0;
+
+  Boxd bounds() const;
+  double area() const;
+};
+
+Polygon to_polygon(const Triangle& t);
+
+// The part of polygon `p` inside the closed box `b` (n == 0 when they do not meet).
+Polygon clip(const Polygon& p, const Boxd& b);
+inline Polygon clip(const Triangle& t, const Boxd& b) { return clip(to_polygon(t), b); }
+
+// Area of triangle t inside box b: Area(t ∩ B) of the EPO definition.
+inline double clipped_area(const Triangle& t, const Boxd& b) { return clip(t, b).area(); }
+
+// The two pieces of `p` on either side of the plane x[axis] = pos.
+struct PolygonSplit {
+  Polygon left, right;
+};
+PolygonSplit split(const Polygon& p, int axis, double pos);
+
+// Bounds of the piece of triangle t inside box b, then split at the plane: what Embree's
+// splitPrimitive and an SBVH reference split need. Both boxes lie inside b.
+struct BoxSplit {
+  Boxf left, right;
+};
+BoxSplit split_reference(const Triangle& t, const Boxf& b, int axis, float pos);
+
+}  // namespace epobvh

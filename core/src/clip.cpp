@@ -1,0 +1,95 @@
+#include "epobvh/core/clip.h"
+
+#include <cmath>
+
+namespace epobvh {
+
+Boxd Polygon::bounds() const {
+  Boxd b;
+  for (int i = 0; i < n; ++i) b.extend(v[i]);
+  return b;
+}
+
+double Polygon::area() const {
+  if (n < 3) return 0.0;
+  Vec3d sum{};
+  for (int i = 1; i + 1 < n; ++i) sum += cross(v[i] - v[0], v[i + 1] - v[0]);
+  return 0.5 * length(sum);
+}
+
+Polygon to_polygon(const Triangle& t) {
+  Polygon p;
+  p.v[0] = Vec3d(t.v0);
+  p.v[1] = Vec3d(t.v1);
+  p.v[2] = Vec3d(t.v2);
+  p.n = 3;
+  return p;
+}
+
+namespace {
+
+// One Sutherland-Hodgman step: keep the part of p with sign * (x[axis] - pos) >= 0. Crossing
+// points get their axis coordinate set to exactly `pos`, so repeated clipping does not drift
+// off the plane and a polygon lying in the plane is kept whole.
+Polygon clip_half(const Polygon& p, int axis, double pos, double sign) {
+  Polygon out;
+  for (int i = 0; i < p.n; ++i) {
+    const Vec3d& a = p.v[i];
+    const Vec3d& b = p.v[(i + 1) % p.n];
+    const double da = sign * (a[axis] - pos);
+    const double db = sign * (b[axis] - pos);
+    if (da >= 0) out.v[out.n++] = a;
+    if ((da < 0 && db > 0) || (da > 0 && db < 0)) {
+      const double t = da / (da - db);
+      Vec3d x = a + (b - a) * t;
+      x[axis] = pos;
+      out.v[out.n++] = x;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Polygon clip(const Polygon& p, const Boxd& b) {
+  Polygon q = p;
+  for (int axis = 0; axis < 3 && q.n > 0; ++axis) {
+    q = clip_half(q, axis, b.lo[axis], +1.0);
+    if (q.n > 0) q = clip_half(q, axis, b.hi[axis], -1.0);
+  }
+  return q;
+}
+
+PolygonSplit split(const Polygon& p, int axis, double pos) {
+  return {clip_half(p, axis, pos, -1.0), clip_half(p, axis, pos, +1.0)};
+}
+
+namespace {
+
+// The smallest float box that contains a double box.
+Boxf round_outward(const Boxd& b) {
+  if (b.empty()) return {};
+  Boxf r;
+  for (int a = 0; a < 3; ++a) {
+    float lo = float(b.lo[a]), hi = float(b.hi[a]);
+    if (double(lo) > b.lo[a]) lo = std::nextafter(lo, -INFINITY);
+    if (double(hi) < b.hi[a]) hi = std::nextafter(hi, INFINITY);
+    r.lo[a] = lo;
+    r.hi[a] = hi;
+  }
+  return r;
+}
+
+}  // namespace
+
+BoxSplit split_reference(const Triangle& t, const Boxf& b, int axis, float pos) {
+  const PolygonSplit s = split(clip(t, Boxd(b)), axis, pos);
+  BoxSplit r{intersect(round_outward(s.left.bounds()), b),
+             intersect(round_outward(s.right.bounds()), b)};
+  // Keep the halves on their side of the plane even where rounding crossed it.
+  r.left.hi[axis] = std::min(r.left.hi[axis], pos);
+  r.right.lo[axis] = std::max(r.right.lo[axis], pos);
+  return r;
+}
+
+}  // namespace epobvh

@@ -1,0 +1,19 @@
+#pragma once
+// FNV-1a over bytes: the fingerprints and topology hashes need stability, not cryptography.
+
+#include <cstdint>
+#include <cstring>
+
+namespace epobvh::detail {
+
+struct Fnv1a {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  }
+  template <typename T>
+  void value(const T& v) { bytes(&v, sizeof v); }
+};
+
+}  // namespace epobvh::detail

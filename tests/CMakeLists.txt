@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Helpers every test suite shares: where the real scenes are, small scenes, temp files.
+add_library(epobvh_test_support INTERFACE)
+target_include_directories(epobvh_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(epobvh_test_support INTERFACE
+  EPOBVH_SCENES_DIR="${EPOBVH_SCENES_DIR}"
+  EPOBVH_CLI="$<TARGET_FILE:epobvh_cli>")
+target_link_libraries(epobvh_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+# epobvh_add_test_suite(NAME LIBS...): one executable per folder of tests/, every *.cpp in it.
+function(epobvh_add_test_suite name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE epobvh_test_support ${ARGN})
+  target_compile_options(test_${name} PRIVATE -Wall -Wextra -ffp-contract=off)
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+epobvh_add_test_suite(core epobvh::core epobvh::builder epobvh::metrics fmt::fmt ZLIB::ZLIB)
+epobvh_add_test_suite(builder epobvh::builder epobvh::metrics fmt::fmt)
+epobvh_add_test_suite(metrics epobvh::builder epobvh::metrics fmt::fmt embree)
+epobvh_add_test_suite(fit epobvh::fit fmt::fmt)
+epobvh_add_test_suite(experiments epobvh::experiments fmt::fmt nlohmann_json::nlohmann_json)
+epobvh_add_test_suite(cli epobvh::core fmt::fmt nlohmann_json::nlohmann_json)
+if(TARGET test_cli)
+  add_dependencies(test_cli epobvh_cli)
+endif()
+
+# The exact-arithmetic checks of the clipping kernel (issue 3) need CGAL.
+find_package(CGAL QUIET)
+if(TARGET test_metrics AND CGAL_FOUND)
+  target_link_libraries(test_metrics PRIVATE CGAL::CGAL)
+endif()
+
+# A project outside this tree finds the installed package and links epobvh::epobvh.
+add_test(NAME consumer_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer_package PROPERTIES LABELS package TIMEOUT 600)

@@ -26,8 +26,6 @@ Polygon to_polygon(const Triangle& t) {
   return p;
 }
 
-namespace {
-
 // One Sutherland-Hodgman step: keep the part of p with sign * (x[axis] - pos) >= 0. Crossing
 // points get their axis coordinate set to exactly `pos`, so repeated clipping does not drift
 // off the plane and a polygon lying in the plane is kept whole.
@@ -48,8 +46,6 @@ Polygon clip_half(const Polygon& p, int axis, double pos, double sign) {
   }
   return out;
 }
-
-}  // namespace
 
 Polygon clip(const Polygon& p, const Boxd& b) {
   Polygon q = p;

@@ -21,6 +21,10 @@ struct Polygon {
 
 Polygon to_polygon(const Triangle& t);
 
+// The part of `p` with sign * (x[axis] - pos) >= 0 (sign is +1 or -1): one plane of clip(), for
+// callers that know which planes cut the polygon (the EPO walk skips the others).
+Polygon clip_half(const Polygon& p, int axis, double pos, double sign);
+
 // The part of polygon `p` inside the closed box `b` (n == 0 when they do not meet).
 Polygon clip(const Polygon& p, const Boxd& b);
 inline Polygon clip(const Triangle& t, const Boxd& b) { return clip(to_polygon(t), b); }

@@ -14,6 +14,7 @@ struct LoadReport {
   std::uint64_t zero_area = 0;       // exactly zero area (double-precision cross product)
   std::uint64_t non_finite = 0;      // a NaN or infinite coordinate
   std::uint64_t dropped = 0;         // removed from `triangles`
+  std::vector<std::string> warnings;  // for people: what was dropped, naming file and line
 };
 
 struct Scene {

@@ -1,0 +1,34 @@
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "epobvh/core/bvh_io.h"
+#include "epobvh/metrics/sah.h"
+
+namespace epobvh::cli {
+
+void add_build_command(CLI::App& app) {
+  struct Args {
+    std::string spec, builder, out;
+    BuildOptions build;
+    LoadOptions load;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("build", "build a tree and write it as a .bvh file");
+  cmd->add_option("SCENE", args->spec, "a scene file or builtin:KIND?tris=N&seed=S")->required();
+  add_builder_option(*cmd, args->builder)->required();
+  cmd->add_option("-o,--output", args->out, "the .bvh file to write (docs/bvh-format.md)")
+      ->required();
+  add_build_options(*cmd, args->build);
+  add_load_options(*cmd, args->load);
+  cmd->callback([args] {
+    const Scene scene = load(args->spec, args->load);
+    const Tree tree = get_tree(scene, args->builder, "", args->build);
+    write_bvh(args->out, {tree.bvh, fingerprint(scene.triangles), tree.description});
+    const TreeStats st = tree_stats(tree.bvh, args->build.cost);
+    fmt::print("{}: {} nodes, {} leaves, {} references, SAH {:.4f}, built in {:.3f} s\n", args->out,
+               st.nodes, st.leaves, st.refs, st.sah, tree.build_seconds);
+  });
+}
+
+}  // namespace epobvh::cli

@@ -1,0 +1,64 @@
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "epobvh/builder/build.h"
+#include "epobvh/core/parallel.h"
+#include "json.h"
+
+namespace epobvh::cli {
+
+namespace {
+
+std::vector<std::string> all_builders() {
+  std::vector<std::string> v;
+  for (const BuilderInfo& b : builders()) v.push_back(b.name);
+  return v;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> scenes, builders = all_builders();
+    std::string json;
+    BuildOptions build;
+    LoadOptions load;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "build every builder's tree on every scene and print a table of their metrics");
+  cmd->add_option("SCENES", args->scenes, "scene files or builtin:KIND?tris=N&seed=S")
+      ->required();
+  cmd->add_option("--builders", args->builders, "builders to compare (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(all_builders()));
+  cmd->add_option("--json", args->json, "also write the rows as JSON");
+  add_build_options(*cmd, args->build);
+  add_load_options(*cmd, args->load);
+  cmd->callback([args] {
+    ThreadLimit threads(args->build.threads);
+    nlohmann::json rows = nlohmann::json::array();
+    fmt::print("| scene | triangles | builder | SAH | nodes | leaves | references | build s |\n");
+    fmt::print("|---|---:|---|---:|---:|---:|---:|---:|\n");
+    for (const std::string& spec : args->scenes) {
+      const Scene scene = load(spec, args->load);
+      for (const std::string& b : args->builders) {
+        const Tree tree = get_tree(scene, b, "", args->build);
+        const TreeStats st = tree_stats(tree.bvh, args->build.cost);
+        fmt::print("| {} | {} | {} | {:.3f} | {} | {} | {} | {:.3f} |\n", spec,
+                   scene.triangles.size(), b, st.sah, st.nodes, st.leaves, st.refs,
+                   tree.build_seconds);
+        std::fflush(stdout);
+        rows.push_back({{"scene", spec},
+                        {"triangles", scene.triangles.size()},
+                        {"builder", b},
+                        {"build_seconds", tree.build_seconds},
+                        {"metrics", to_json(st)}});
+      }
+    }
+    if (!args->json.empty()) write_json(args->json, {{"options", to_json(args->build)}, {"rows", rows}});
+  });
+}
+
+}  // namespace epobvh::cli

@@ -1,0 +1,58 @@
+#pragma once
+// What the subcommands share: the option names every subcommand spells the same way, loading a
+// scene with its warnings, getting a tree (built now or read from a .bvh file), and progress lines.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "epobvh/builder/options.h"
+#include "epobvh/core/bvh.h"
+#include "epobvh/core/scene.h"
+#include "epobvh/core/scene_io.h"
+
+namespace epobvh::cli {
+
+// --max-leaf --min-leaf --bins --ct --ci --alpha --threads --seed
+void add_build_options(CLI::App& cmd, BuildOptions& o);
+// --builder NAME, checked against the registry (an unknown name lists the valid ones).
+CLI::Option* add_builder_option(CLI::App& cmd, std::string& name);
+// --keep-degenerate
+void add_load_options(CLI::App& cmd, LoadOptions& o);
+
+// Loads a scene, printing its load warnings on stderr.
+Scene load(const std::string& spec, const LoadOptions& o);
+
+// The tree to measure: built by `builder`, or read from `bvh_path` and checked to belong to the
+// scene (same fingerprint) and to pass the validator.
+struct Tree {
+  Bvh bvh;
+  std::string description;  // builder and options, or the file and the builder it records
+  double build_seconds = 0;  // 0 when read from a file
+};
+Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,
+              const BuildOptions& o);
+
+std::string describe(const std::string& builder, const BuildOptions& o);
+
+// A progress line on stderr: "epobvh: <what> ..." then "done in 1.23 s" when it finishes.
+class Stage {
+ public:
+  explicit Stage(std::string what);
+  ~Stage();
+  double seconds() const;
+
+ private:
+  std::string what_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Runs f() under a Stage and returns its result.
+template <typename F>
+auto staged(const std::string& what, F&& f) {
+  Stage s(what);
+  return f();
+}
+
+}  // namespace epobvh::cli

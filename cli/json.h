@@ -1,0 +1,19 @@
+#pragma once
+// The JSON objects the subcommands write (keys documented in docs/cli.md).
+
+#include <nlohmann/json.hpp>
+
+#include "epobvh/builder/options.h"
+#include "epobvh/core/scene.h"
+#include "epobvh/metrics/sah.h"
+
+namespace epobvh::cli {
+
+nlohmann::json to_json(const Scene& scene, const SceneSummary& summary);
+nlohmann::json to_json(const BuildOptions& o);
+nlohmann::json to_json(const TreeStats& st);
+
+// Writes `j` to `path` (pretty-printed); throws InputError when the file cannot be written.
+void write_json(const std::string& path, const nlohmann::json& j);
+
+}  // namespace epobvh::cli

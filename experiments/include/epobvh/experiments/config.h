@@ -1,0 +1,71 @@
+#pragma once
+// The experiment configuration (docs/experiments.md): which scenes, which trees (builders with
+// parameter grids), which ray sets, which cost constants. A config expands into a matrix of cells,
+// one per scene x tree; every cell is measured with every ray set of the config.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "epobvh/builder/options.h"
+#include "epobvh/core/cost.h"
+#include "epobvh/core/scene_io.h"
+
+namespace epobvh {
+
+struct SceneEntry {
+  std::string name;  // the label in the results ("room", "bunny")
+  std::string spec;  // as written in the config: a path (relative to the config) or "builtin:..."
+  std::string path;  // what load_scene receives: the resolved path, or the builtin spec
+  LoadOptions load;
+  std::string camera;  // of the primary rays and heat maps, in parse_camera()'s syntax; "": default
+};
+
+struct RaySetEntry {
+  std::string type;  // one of ray_set_types() (measure.h)
+  std::uint64_t count = 0;  // primary: width * height
+  std::uint32_t width = 0, height = 0;  // primary only: the image the camera rays cover
+  std::uint64_t seed = 1;
+};
+
+// One tree of the matrix: a builder and a point of its parameter grid.
+struct TreeSpec {
+  std::string builder;
+  BuildOptions options;  // options.cost is the config's; options.threads is the run's, not here
+
+  // "sah max_leaf=4 bins=32": the builder and the parameters its grid varies.
+  std::string label;
+  // Every parameter, including the defaults: what identifies the tree in a cell key.
+  std::string canonical() const;
+};
+
+// The trees whose per-pixel traversal cost is rendered, side by side, in the report.
+struct HeatmapConfig {
+  std::vector<std::string> trees;  // TreeSpec labels; empty: no heat maps
+  int width = 0, height = 0;
+};
+
+struct ExperimentConfig {
+  std::string file;  // the config file, for messages
+  std::string name;
+  std::string description;
+  CostConstants cost;
+  std::vector<SceneEntry> scenes;
+  std::vector<RaySetEntry> rays;
+  std::vector<TreeSpec> trees;  // the expanded grids in config order, duplicates removed
+  HeatmapConfig heatmap;
+};
+
+// The parameters a [[builder]] table may vary: every BuildOptions field but the costs (the
+// config's [costs]) and the thread count (a run option).
+const std::vector<std::string>& grid_parameters();
+
+// Throws InputError "FILE:LINE: key 'K': problem" for a syntax error, an unknown or missing key, a
+// wrong type, an unknown builder or ray type, or an option out of range.
+ExperimentConfig parse_config(const std::string& path);
+// The same for a config held in memory; `file` names it in messages and is the base of relative
+// scene paths.
+ExperimentConfig parse_config_text(std::string_view text, const std::string& file);
+
+}  // namespace epobvh

@@ -1,0 +1,68 @@
+#pragma once
+// Evaluating one tree for the experiments: SAH and the tree's counts, exact EPO, and the counting
+// traversal of every ray set (nodes and triangles per ray, measured cost, LCV, agreement with
+// Embree's intersector). This is the one place that calls the metric libraries; the experiment
+// runner only sees the structs below.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "epobvh/core/bvh.h"
+#include "epobvh/core/cost.h"
+#include "epobvh/core/scene.h"
+#include "epobvh/experiments/config.h"
+#include "epobvh/metrics/sah.h"
+
+namespace epobvh {
+
+// The ray types a config's [[rays]] may name.
+const std::vector<std::string>& ray_set_types();
+
+struct RaySetMeasurement {
+  RaySetEntry set;
+  double nodes_per_ray = 0;   // inner-node visits (ray-box tests of the children pair count 1)
+  double tris_per_ray = 0;    // ray-triangle tests
+  double leaves_per_ray = 0;  // leaves visited
+  double m_mean = 0;          // measured cost per ray: c_t * nodes_per_ray + c_i * tris_per_ray
+  double lcv = 0;             // leaf count variability (metrics/traversal.h defines it)
+  double hit_rate = 0;        // fraction of rays that hit a triangle
+  double embree_agreement = 0;  // fraction of rays whose hit agrees with Embree's intersector
+  double trace_seconds = 0;
+};
+
+struct TreeMeasurement {
+  TreeStats stats;  // SAH, node, leaf and reference counts, depths
+  double epo = 0;
+  double epo_seconds = 0;
+  std::vector<RaySetMeasurement> rays;  // in the config's ray-set order
+};
+
+// Per-pixel traversal cost of one tree (row-major, width * height), for the report's heat maps.
+struct Heatmap {
+  int width = 0, height = 0;
+  std::vector<float> cost;
+};
+
+// A scene with its ray sets, generated once and shared by every tree measured on it.
+class SceneBench {
+ public:
+  // `ray_dir`, when not empty, is where generated rays are saved (and reloaded from).
+  SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
+             const std::string& ray_dir);
+  ~SceneBench();
+  SceneBench(const SceneBench&) = delete;
+  SceneBench& operator=(const SceneBench&) = delete;
+
+  const Scene& scene() const;
+  double prepare_seconds() const;  // generating (or loading) the rays, Embree's reference hits
+  TreeMeasurement measure(const Bvh& bvh) const;
+  Heatmap heatmap(const Bvh& bvh, int width, int height) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace epobvh

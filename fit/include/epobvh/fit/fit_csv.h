@@ -1,0 +1,18 @@
+#pragma once
+// Reading the fit input from the tidy results CSV (one row per scene x tree x ray type) that the
+// experiments write. Columns are found by header name; docs/fit.md lists them.
+
+#include <string>
+#include <vector>
+
+#include "epobvh/fit/fit.h"
+
+namespace epobvh {
+
+// The rows whose `scene` and `rays` columns equal the given values, in file order. Throws
+// InputError naming the file, the line and the column of the first problem, and when no row
+// matches (listing the scenes and ray types present).
+std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
+                                      const std::string& rays);
+
+}  // namespace epobvh

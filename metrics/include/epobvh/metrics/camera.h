@@ -1,0 +1,41 @@
+#pragma once
+// The pinhole camera of the primary rays.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "epobvh/core/box.h"
+
+namespace epobvh {
+
+struct Camera {
+  Vec3f eye{0, 0, 1};
+  Vec3f target{0, 0, 0};
+  Vec3f up{0, 1, 0};
+  float fov_y = 60;  // vertical field of view, degrees
+};
+
+// Looks at the centre of `bounds` from outside: from the direction (0.3, 0.4, 1) (normalised;
+// y is up) at the distance where the bounding sphere fills the vertical field of view.
+Camera default_camera(const Boxf& bounds);
+
+// Parses "eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG" (entries separated by spaces, ';' or new
+// lines, '#' starts a comment; omitted entries keep `base`'s value). `source` names the text in
+// errors: "--camera" or a file name, with the line number for files. Throws InputError.
+Camera parse_camera(std::string_view text, std::string_view source, const Camera& base);
+// Reads a per-scene camera file in the same syntax.
+Camera read_camera(const std::string& path, const Camera& base);
+
+// The direction of the ray through pixel (x, y) of a width x height image (row 0 at the top),
+// through the pixel centre; normalised.
+struct CameraFrame {
+  Vec3f eye, forward, right, up;  // right and up scaled to the image plane at distance 1
+  float width = 1, height = 1;
+  Vec3f direction(std::uint32_t x, std::uint32_t y) const;
+};
+// Throws InputError when eye == target, up is parallel to the view direction or fov_y is not
+// in (0, 180).
+CameraFrame frame(const Camera& camera, std::uint32_t width, std::uint32_t height);
+
+}  // namespace epobvh

@@ -1,0 +1,130 @@
+#include "epobvh/metrics/camera.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "epobvh/core/error.h"
+
+namespace epobvh {
+
+Camera default_camera(const Boxf& bounds) {
+  Camera c;
+  const Vec3d lo(bounds.lo), hi(bounds.hi);
+  const Vec3d centre = (lo + hi) * 0.5;
+  const double radius = std::max(0.5 * length(hi - lo), 1e-6);
+  const double fov = 60.0;
+  const double dist = radius / std::sin(0.5 * fov * std::numbers::pi / 180.0);
+  const Vec3d from = normalize(Vec3d(0.3, 0.4, 1.0));
+  c.eye = Vec3f(centre + from * dist);
+  c.target = Vec3f(centre);
+  c.up = Vec3f(0, 1, 0);
+  c.fov_y = float(fov);
+  return c;
+}
+
+namespace {
+
+Vec3f parse_vec(std::string_view value, const std::string& where) {
+  Vec3f v;
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = i < 2 ? value.find(',', start) : value.size();
+    if (comma == std::string_view::npos)
+      throw InputError(fmt::format("{}: '{}' needs three comma-separated numbers", where, value));
+    const std::string_view part = value.substr(start, comma - start);
+    float x = 0;
+    const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), x);
+    if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(x))
+      throw InputError(fmt::format("{}: '{}' is not a number", where, part));
+    (i == 0 ? v.x : (i == 1 ? v.y : v.z)) = x;
+    start = comma + 1;
+  }
+  return v;
+}
+
+void parse_entry(std::string_view entry, const std::string& where, Camera& c) {
+  const std::size_t eq = entry.find('=');
+  if (eq == std::string_view::npos)
+    throw InputError(fmt::format("{}: '{}' is not KEY=VALUE (keys: eye, target, up, fov)", where,
+                                 entry));
+  const std::string_view key = entry.substr(0, eq), value = entry.substr(eq + 1);
+  if (key == "eye") c.eye = parse_vec(value, where);
+  else if (key == "target") c.target = parse_vec(value, where);
+  else if (key == "up") c.up = parse_vec(value, where);
+  else if (key == "fov") {
+    const auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), c.fov_y);
+    if (ec != std::errc() || p != value.data() + value.size())
+      throw InputError(fmt::format("{}: fov '{}' is not a number", where, value));
+  } else {
+    throw InputError(fmt::format("{}: unknown key '{}' (keys: eye, target, up, fov)", where, key));
+  }
+}
+
+}  // namespace
+
+Camera parse_camera(std::string_view text, std::string_view source, const Camera& base) {
+  Camera c = base;
+  std::size_t line_start = 0;
+  for (int line = 1; line_start <= text.size(); ++line) {
+    std::size_t end = text.find('\n', line_start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(line_start, end - line_start);
+    l = l.substr(0, l.find('#'));
+    const std::string where =
+        text.find('\n') == std::string_view::npos ? std::string(source)
+                                                  : fmt::format("{}:{}", source, line);
+    std::size_t i = 0;
+    while (i < l.size()) {
+      const std::size_t j = l.find_first_of(" \t\r;", i);
+      const std::size_t stop = j == std::string_view::npos ? l.size() : j;
+      if (stop > i) parse_entry(l.substr(i, stop - i), where, c);
+      i = stop + 1;
+    }
+    line_start = end + 1;
+  }
+  frame(c, 1, 1);  // validates
+  return c;
+}
+
+Camera read_camera(const std::string& path, const Camera& base) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open camera file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_camera(ss.str() + "\n", path, base);
+}
+
+CameraFrame frame(const Camera& c, std::uint32_t width, std::uint32_t height) {
+  if (!(c.fov_y > 0 && c.fov_y < 180))
+    throw InputError(fmt::format("camera: fov = {} must be in (0, 180) degrees", c.fov_y));
+  const Vec3d eye(c.eye), view = Vec3d(c.target) - eye;
+  if (!(length(view) > 0)) throw InputError("camera: eye and target coincide");
+  const Vec3d f = normalize(view);
+  const Vec3d r = cross(f, Vec3d(c.up));
+  if (!(length(r) > 1e-9 * length(Vec3d(c.up))) || !(length(Vec3d(c.up)) > 0))
+    throw InputError("camera: up is zero or parallel to the view direction");
+  const double tan_half = std::tan(0.5 * double(c.fov_y) * std::numbers::pi / 180.0);
+  const double aspect = double(width) / double(height);
+  CameraFrame fr;
+  fr.eye = c.eye;
+  fr.forward = Vec3f(f);
+  fr.right = Vec3f(normalize(r) * (tan_half * aspect));
+  fr.up = Vec3f(normalize(cross(r, f)) * tan_half);
+  fr.width = float(width);
+  fr.height = float(height);
+  return fr;
+}
+
+Vec3f CameraFrame::direction(std::uint32_t x, std::uint32_t y) const {
+  const double u = 2.0 * (double(x) + 0.5) / double(width) - 1.0;
+  const double v = 1.0 - 2.0 * (double(y) + 0.5) / double(height);
+  const Vec3d d = Vec3d(forward) + Vec3d(right) * u + Vec3d(up) * v;
+  return Vec3f(normalize(d));
+}
+
+}  // namespace epobvh

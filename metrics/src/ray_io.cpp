@@ -1,0 +1,121 @@
+// The ray file format of docs/traversal.md: a little-endian header, then each set's header and
+// its rays as raw 32-byte records (org, tmin, dir, tmax as float32).
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include <fmt/format.h>
+
+#include "epobvh/core/error.h"
+#include "epobvh/metrics/rays.h"
+
+namespace epobvh {
+
+static_assert(std::endian::native == std::endian::little,
+              "the ray file writer and reader assume a little-endian host");
+
+namespace {
+
+constexpr char kMagic[8] = {'E', 'P', 'O', 'R', 'A', 'Y', 'S', '\n'};
+constexpr std::uint32_t kVersion = 1;
+
+struct SetHeader {
+  std::uint32_t kind, width, height, reserved;
+  std::uint64_t seed, count;
+};
+static_assert(sizeof(SetHeader) == 32);
+
+class Cursor {
+ public:
+  Cursor(const std::string& path, const std::vector<char>& data) : path_(path), data_(data) {}
+  void bytes(void* p, std::size_t n, const char* what) {
+    if (data_.size() - pos_ < n)
+      throw InputError(fmt::format("{}: truncated at byte {}: {} needs {} bytes, {} remain", path_,
+                                   pos_, what, n, data_.size() - pos_));
+    std::memcpy(p, data_.data() + pos_, n);
+    pos_ += n;
+  }
+  std::size_t pos() const { return pos_; }
+  [[noreturn]] void fail(std::size_t at, const std::string& why) const {
+    throw InputError(fmt::format("{}: byte {}: {}", path_, at, why));
+  }
+
+ private:
+  const std::string& path_;
+  const std::vector<char>& data_;
+  std::size_t pos_ = 0;
+};
+
+bool valid(const Ray& r) {
+  return is_finite(r.org) && is_finite(r.dir) && dot(r.dir, r.dir) > 0 && r.tmin >= 0 &&
+         !std::isnan(r.tmax) && r.tmax >= r.tmin;
+}
+
+RaySet read_set(Cursor& c) {
+  const std::size_t at = c.pos();
+  SetHeader h;
+  c.bytes(&h, sizeof h, "a ray set header");
+  if (h.kind > std::uint32_t(RayKind::ao))
+    c.fail(at, fmt::format("unknown ray kind {}", h.kind));
+  if (h.kind == std::uint32_t(RayKind::primary) && std::uint64_t(h.width) * h.height != h.count)
+    c.fail(at, fmt::format("primary set of {}x{} pixels holds {} rays", h.width, h.height,
+                           h.count));
+  RaySet s;
+  s.kind = RayKind(h.kind);
+  s.width = h.width;
+  s.height = h.height;
+  s.seed = h.seed;
+  if (h.count > (std::uint64_t(1) << 32)) c.fail(at, fmt::format("{} rays is too many", h.count));
+  s.rays.resize(h.count);
+  const std::size_t first = c.pos();
+  c.bytes(s.rays.data(), h.count * sizeof(Ray), "the rays");
+  for (std::size_t i = 0; i < s.rays.size(); ++i)
+    if (!valid(s.rays[i]))
+      c.fail(first + i * sizeof(Ray), "ray with a non-finite or zero direction or bad interval");
+  return s;
+}
+
+}  // namespace
+
+void write_rays(const std::string& path, const RayFile& file) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(fmt::format("{}: cannot open for writing", path));
+  const std::uint32_t sets = std::uint32_t(file.sets.size());
+  out.write(kMagic, sizeof kMagic);
+  out.write(reinterpret_cast<const char*>(&kVersion), 4);
+  out.write(reinterpret_cast<const char*>(&sets), 4);
+  out.write(reinterpret_cast<const char*>(&file.scene_fingerprint), 8);
+  for (const RaySet& s : file.sets) {
+    const SetHeader h{std::uint32_t(s.kind), s.width, s.height, 0, s.seed, s.rays.size()};
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(s.rays.data()),
+              std::streamsize(s.rays.size() * sizeof(Ray)));
+  }
+  if (!out) throw InputError(fmt::format("{}: write failed", path));
+}
+
+RayFile read_rays(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open ray file", path));
+  const std::vector<char> data{std::istreambuf_iterator<char>(in), {}};
+  Cursor c(path, data);
+  char magic[8];
+  c.bytes(magic, 8, "the magic number");
+  if (std::memcmp(magic, kMagic, 8) != 0) c.fail(0, "not an epobvh ray file (bad magic)");
+  std::uint32_t version = 0, sets = 0;
+  c.bytes(&version, 4, "the version");
+  if (version != kVersion)
+    c.fail(8, fmt::format("unsupported ray file version {} (this build reads {})", version,
+                          kVersion));
+  c.bytes(&sets, 4, "the set count");
+  RayFile f;
+  c.bytes(&f.scene_fingerprint, 8, "the scene fingerprint");
+  for (std::uint32_t i = 0; i < sets; ++i) f.sets.push_back(read_set(c));
+  if (c.pos() != data.size())
+    c.fail(c.pos(), fmt::format("{} trailing bytes after the last set", data.size() - c.pos()));
+  return f;
+}
+
+}  // namespace epobvh

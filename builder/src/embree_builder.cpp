@@ -8,6 +8,7 @@
 
 #include "embree_device.h"
 #include "epobvh/core/clip.h"
+#include "epobvh/core/error.h"
 
 namespace epobvh {
 
@@ -21,19 +22,17 @@ struct TmpNode {
 };
 
 struct TmpInner : TmpNode {
-  unsigned child_count = 0;
+  explicit TmpInner(unsigned child_count_) : TmpNode{false}, child_count(child_count_) {}
+  unsigned child_count;
   TmpNode* child[2] = {nullptr, nullptr};
   Boxf bounds[2];
 };
 
 struct TmpLeaf : TmpNode {
-  std::uint32_t count = 0;
-  std::uint32_t* ids = nullptr;  // primIDs, sorted
-  Boxf bounds;                   // the union of the (fragment) boxes Embree passed
-};
-
-struct BuildState {
-  const std::vector<Triangle>* triangles;
+  TmpLeaf(std::uint32_t count_, std::uint32_t* ids_) : TmpNode{true}, count(count_), ids(ids_) {}
+  std::uint32_t count;
+  std::uint32_t* ids;  // primIDs, sorted
+  Boxf bounds;         // the union of the (fragment) boxes Embree passed
 };
 
 Boxf to_box(const RTCBounds& b) {
@@ -57,7 +56,7 @@ T* allocate(RTCThreadLocalAllocator alloc, std::size_t n = 1) {
 // device's error callback; the build is then discarded.
 void* create_node(RTCThreadLocalAllocator alloc, unsigned child_count, void*) {
   TmpInner* n = allocate<TmpInner>(alloc);
-  if (n) new (n) TmpInner{{false}, child_count};
+  if (n) new (n) TmpInner(child_count);
   return n;
 }
 
@@ -79,7 +78,7 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
   TmpLeaf* leaf = allocate<TmpLeaf>(alloc);
   std::uint32_t* ids = allocate<std::uint32_t>(alloc, count);
   if (!leaf || !ids) return nullptr;
-  new (leaf) TmpLeaf{{true}, std::uint32_t(count), ids};
+  new (leaf) TmpLeaf(std::uint32_t(count), ids);
   for (std::size_t i = 0; i < count; ++i) {
     ids[i] = prims[i].primID;
     leaf->bounds.extend(to_box(prims[i]));
@@ -93,10 +92,9 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
 // x[dim] = pos. Splitting the box itself would keep empty space on both sides; the SBVH way
 // (Stich et al. 2009) is to clip the triangle to the fragment box and bound the two pieces.
 void split_primitive(const RTCBuildPrimitive* prim, unsigned dim, float pos, RTCBounds* left,
-                     RTCBounds* right, void* user) {
-  const auto& state = *static_cast<const BuildState*>(user);
-  const Boxf box = to_box(*prim);
-  const BoxSplit s = split_reference((*state.triangles)[prim->primID], box, int(dim), pos);
+                     RTCBounds* right, void* triangles) {
+  const Triangle& t = (*static_cast<const std::vector<Triangle>*>(triangles))[prim->primID];
+  const BoxSplit s = split_reference(t, to_box(*prim), int(dim), pos);
   to_rtc(s.left, left);
   to_rtc(s.right, right);
 }
@@ -146,6 +144,15 @@ RTCBuildArguments arguments(EmbreeQuality quality, const BuildOptions& options) 
   return a;
 }
 
+// Embree merges boxes with min/max in an order that depends on its thread schedule, and
+// min(-0, +0) returns either argument, so a bound of zero may arrive as -0 or +0 (the only
+// difference we have seen between trees built with 1 and 2 threads). Adding +0 maps -0 to +0 and
+// leaves every other value unchanged.
+Boxf canonical(const Boxf& b) {
+  const Vec3f zero(0.0f);
+  return {b.lo + zero, b.hi + zero};
+}
+
 Boxf root_bounds(const TmpNode* root) {
   if (root->leaf) return static_cast<const TmpLeaf*>(root)->bounds;
   const auto* n = static_cast<const TmpInner*>(root);
@@ -157,7 +164,7 @@ Boxf root_bounds(const TmpNode* root) {
 Bvh to_bvh(const TmpNode* root, std::uint32_t triangle_count) {
   Bvh bvh;
   bvh.triangle_count = triangle_count;
-  bvh.nodes.push_back({root_bounds(root)});
+  bvh.nodes.push_back({canonical(root_bounds(root))});
   struct Item {
     const TmpNode* node;
     std::uint32_t slot;
@@ -168,7 +175,7 @@ Bvh to_bvh(const TmpNode* root, std::uint32_t triangle_count) {
     stack.pop_back();
     if (it.node->leaf) {
       const auto* leaf = static_cast<const TmpLeaf*>(it.node);
-      bvh.nodes[it.slot].bounds = leaf->bounds;
+      bvh.nodes[it.slot].bounds = canonical(leaf->bounds);
       bvh.nodes[it.slot].index = std::uint32_t(bvh.refs.size());
       bvh.nodes[it.slot].count = leaf->count;
       bvh.refs.insert(bvh.refs.end(), leaf->ids, leaf->ids + leaf->count);
@@ -179,8 +186,8 @@ Bvh to_bvh(const TmpNode* root, std::uint32_t triangle_count) {
       throw std::logic_error("Embree produced an inner node without two children");
     const auto first = std::uint32_t(bvh.nodes.size());
     bvh.nodes[it.slot].index = first;
-    bvh.nodes.push_back({n->bounds[0]});
-    bvh.nodes.push_back({n->bounds[1]});
+    bvh.nodes.push_back({canonical(n->bounds[0])});
+    bvh.nodes.push_back({canonical(n->bounds[1])});
     stack.push_back({n->child[1], first + 1});
     stack.push_back({n->child[0], first});
   }
@@ -191,12 +198,11 @@ Bvh to_bvh(const TmpNode* root, std::uint32_t triangle_count) {
 
 Bvh build_embree(const std::vector<Triangle>& triangles, EmbreeQuality quality,
                  const BuildOptions& options) {
-  if (triangles.empty()) throw std::invalid_argument("build_embree: no triangles");
+  if (triangles.empty()) throw InputError("cannot build a tree over an empty scene");
   detail::EmbreeDevice device(options.threads);
   const std::size_t capacity = triangles.size() * (quality == EmbreeQuality::high ? 2 : 1);
   // A fresh array for every build: Embree reorders it and writes split fragments into it.
   std::vector<RTCBuildPrimitive> prims = build_primitives(triangles, capacity);
-  BuildState state{&triangles};
 
   // The temporary nodes live in the RTCBVH's allocator until it is released.
   const std::unique_ptr<RTCBVHTy, void (*)(RTCBVH)> handle(rtcNewBVH(device.get()), rtcReleaseBVH);
@@ -206,7 +212,7 @@ Bvh build_embree(const std::vector<Triangle>& triangles, EmbreeQuality quality,
   a.primitives = prims.data();
   a.primitiveCount = triangles.size();
   a.primitiveArrayCapacity = capacity;
-  a.userPtr = &state;
+  a.userPtr = const_cast<std::vector<Triangle>*>(&triangles);  // read only, by split_primitive
   const auto* root = static_cast<const TmpNode*>(rtcBuildBVH(&a));
   device.check("rtcBuildBVH");
   if (!root) throw std::runtime_error("rtcBuildBVH returned no tree");

@@ -29,21 +29,32 @@ Polygon to_polygon(const Triangle& t) {
 // One Sutherland-Hodgman step: keep the part of p with sign * (x[axis] - pos) >= 0. Crossing
 // points get their axis coordinate set to exactly `pos`, so repeated clipping does not drift
 // off the plane and a polygon lying in the plane is kept whole.
-Polygon clip_half(const Polygon& p, int axis, double pos, double sign) {
-  Polygon out;
+void clip_half(const Polygon& p, int axis, double pos, double sign, Polygon& out) {
+  out.n = 0;
+  // A convex polygon gains at most one corner per plane, but rounding can make a polygon lying
+  // within an ulp of the plane zigzag across it; drop corners beyond the capacity rather than
+  // overrun it (such a polygon has no measurable area).
+  const auto push = [&out](const Vec3d& x) {
+    if (out.n < int(out.v.size())) out.v[out.n++] = x;
+  };
   for (int i = 0; i < p.n; ++i) {
     const Vec3d& a = p.v[i];
     const Vec3d& b = p.v[(i + 1) % p.n];
     const double da = sign * (a[axis] - pos);
     const double db = sign * (b[axis] - pos);
-    if (da >= 0) out.v[out.n++] = a;
+    if (da >= 0) push(a);
     if ((da < 0 && db > 0) || (da > 0 && db < 0)) {
       const double t = da / (da - db);
       Vec3d x = a + (b - a) * t;
       x[axis] = pos;
-      out.v[out.n++] = x;
+      push(x);
     }
   }
+}
+
+Polygon clip_half(const Polygon& p, int axis, double pos, double sign) {
+  Polygon out;
+  clip_half(p, axis, pos, sign, out);
   return out;
 }
 

@@ -7,7 +7,7 @@
 namespace epobvh::detail {
 
 struct Fnv1a {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;  // 0xcbf29ce484222325
   void bytes(const void* p, std::size_t n) {
     const auto* c = static_cast<const unsigned char*>(p);
     for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;

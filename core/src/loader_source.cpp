@@ -1,13 +1,13 @@
 #include "loader_source.h"
 
+#include <fmt/format.h>
+#include <zlib.h>
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-
-#include <fmt/format.h>
-#include <zlib.h>
 
 #include "epobvh/core/error.h"
 
@@ -38,12 +38,13 @@ bool is_gzip(const std::string& raw) {
 }
 
 // The last four bytes of a gzip member are its uncompressed size mod 2^32: a good first guess for
-// the output buffer, which grows anyway if the guess is wrong.
+// the output buffer, which grows anyway if the guess is wrong. A truncated file ends in arbitrary
+// bytes, so the guess is capped by deflate's largest possible ratio (about 1032:1).
 std::size_t size_hint(const std::string& raw) {
   if (raw.size() < 4) return 64;
   const auto* p = reinterpret_cast<const unsigned char*>(raw.data() + raw.size() - 4);
   const std::size_t isize = p[0] | (p[1] << 8) | (p[2] << 16) | (std::size_t(p[3]) << 24);
-  return std::max(isize, raw.size()) + 1;
+  return std::min(isize, raw.size() * 1032) + 64;
 }
 
 std::string gunzip(const std::string& path, const std::string& raw) {

@@ -3,11 +3,11 @@
 // Hand-written rather than through assimp because errors must name the line, and because
 // assimp's OBJ importer builds materials, normals and a node graph we would throw away.
 
+#include <fmt/format.h>
+
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "loaders.h"
 #include "text_scan.h"
@@ -95,8 +95,8 @@ class ObjParser {
     for (std::string_view tok = next_token(rest); !tok.empty(); tok = next_token(rest))
       corners_.push_back(corner(tok));
     if (corners_.size() < 3)
-      src_.fail_line(line_, fmt::format("a face needs at least 3 corners, this one has {}",
-                                        corners_.size()));
+      src_.fail_line(
+          line_, fmt::format("a face needs at least 3 corners, this one has {}", corners_.size()));
     for (std::size_t k = 1; k + 1 < corners_.size(); ++k)
       triangles_.push_back({{corners_[0], corners_[k], corners_[k + 1]}, line_});
   }

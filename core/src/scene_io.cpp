@@ -1,8 +1,50 @@
-// PLACEHOLDER: to be replaced by the real loaders.
 #include "epobvh/core/scene_io.h"
+
+#include <fmt/format.h>
+
 #include "epobvh/core/builtin_scenes.h"
-#include <stdexcept>
+#include "epobvh/core/error.h"
+#include "loaders.h"
+
 namespace epobvh {
-Scene load_scene(const std::string& spec, const LoadOptions&) {
-  Scene s; s.name = spec; s.triangles = make_builtin(parse_builtin_spec(spec)); return s; }
+namespace {
+
+using detail::SourceFile;
+
+bool starts_with(const std::string& bytes, std::string_view magic) {
+  return bytes.compare(0, magic.size(), magic) == 0;
 }
+
+// The content decides where it can (a PLY header, a GLB magic); otherwise the extension.
+void load_file(const SourceFile& src, detail::TriangleCollector& out) {
+  const std::string ext = detail::format_extension(src.path);
+  if (starts_with(src.bytes, "ply\n") || starts_with(src.bytes, "ply\r\n") || ext == "ply")
+    return detail::load_ply(src, out);
+  if (starts_with(src.bytes, "glTF") || ext == "gltf" || ext == "glb")
+    return detail::load_gltf(src, out);
+  if (ext == "obj") return detail::load_obj(src, out);
+  src.fail(
+      fmt::format("unknown scene format '{}' (expected .obj, .ply, .gltf or .glb, each "
+                  "optionally gzipped, or a builtin: spec)",
+                  ext));
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& spec, const LoadOptions& options) {
+  Scene scene;
+  scene.name = spec;
+  detail::TriangleCollector out(options, scene);
+  if (spec.starts_with("builtin:")) {
+    const std::vector<Triangle> generated = make_builtin(parse_builtin_spec(spec));
+    out.reserve(generated.size());
+    for (std::size_t i = 0; i < generated.size(); ++i)
+      out.add(generated[i], [&] { return fmt::format("triangle {}", i); });
+  } else {
+    load_file(detail::read_source(spec), out);
+  }
+  out.finish(spec);
+  return scene;
+}
+
+}  // namespace epobvh

@@ -10,7 +10,9 @@
 
 namespace epobvh::detail {
 
-inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 // Cuts the next whitespace-separated token off the front of `s` ("" at the end).
 inline std::string_view next_token(std::string_view& s) {
@@ -38,8 +40,9 @@ std::optional<T> parse_number(std::string_view t) {
 class LineReader {
  public:
   explicit LineReader(std::string_view text) : rest_(text) {}
+  // A final newline does not start another line.
   bool next(std::string_view& out) {
-    if (done_) return false;
+    if (done_ || (rest_.empty() && line_ > 0)) return false;
     const std::size_t nl = rest_.find('\n');
     out = rest_.substr(0, nl);
     if (nl == std::string_view::npos) {

@@ -9,18 +9,18 @@ namespace epobvh::detail {
 void TriangleCollector::finish(const std::string& source) {
   LoadReport& r = scene_.report;
   if (r.non_finite > 0)
-    r.warnings.push_back(fmt::format(
-        "{}: {} triangle(s) with a NaN or infinite coordinate dropped (first: {})", source,
-        r.non_finite, first_non_finite_));
+    r.warnings.push_back(
+        fmt::format("{}: {} triangle(s) with a NaN or infinite coordinate dropped (first: {})",
+                    source, r.non_finite, first_non_finite_));
   if (r.zero_area > 0)
     r.warnings.push_back(fmt::format("{}: {} zero-area triangle(s) {} (first: {})", source,
                                      r.zero_area, options_.keep_degenerate ? "kept" : "dropped",
                                      first_zero_area_));
   if (r.triangles_read == 0) throw InputError(source + ": the scene has no triangles");
   if (scene_.triangles.empty())
-    throw InputError(fmt::format(
-        "{}: no usable triangles: all {} are degenerate ({} zero-area, {} non-finite)", source,
-        r.triangles_read, r.zero_area, r.non_finite));
+    throw InputError(
+        fmt::format("{}: no usable triangles: all {} are degenerate ({} zero-area, {} non-finite)",
+                    source, r.triangles_read, r.zero_area, r.non_finite));
 }
 
 }  // namespace epobvh::detail

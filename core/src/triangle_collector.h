@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "epobvh/core/scene.h"
@@ -36,6 +37,8 @@ class TriangleCollector {
     }
     scene_.triangles.push_back(t);
   }
+
+  void warn(std::string warning) { scene_.report.warnings.push_back(std::move(warning)); }
 
   // Writes the warnings and throws InputError naming `source` when no triangle is left.
   void finish(const std::string& source);

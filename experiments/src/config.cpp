@@ -1,14 +1,14 @@
 #include "epobvh/experiments/config.h"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "epobvh/builder/build.h"
 #include "epobvh/core/error.h"
@@ -44,7 +44,8 @@ class Reader {
   Reader(std::string file, const toml::table& table, std::string where)
       : file_(std::move(file)), table_(table), where_(std::move(where)) {}
 
-  [[noreturn]] void fail(const toml::node* node, std::string_view key, std::string_view what) const {
+  [[noreturn]] void fail(const toml::node* node, std::string_view key,
+                         std::string_view what) const {
     const auto& src = node ? node->source() : table_.source();
     throw InputError(fmt::format("{}:{}: {}key '{}': {}", file_, src.begin.line,
                                  where_.empty() ? "" : where_ + ", ", key, what));
@@ -134,7 +135,8 @@ std::string where(std::string_view kind, std::size_t i) {
 
 std::string scene_label(const std::string& spec) {
   constexpr std::string_view builtin = "builtin:";
-  if (spec.rfind(builtin, 0) == 0) return spec.substr(builtin.size(), spec.find('?') - builtin.size());
+  if (spec.rfind(builtin, 0) == 0)
+    return spec.substr(builtin.size(), spec.find('?') - builtin.size());
   std::string stem = std::filesystem::path(spec).filename().string();
   return stem.substr(0, stem.find('.'));
 }
@@ -169,8 +171,8 @@ RaySetEntry read_rays(const std::string& file, const toml::table& t, std::size_t
   e.type = r.string("type", "", true);
   const auto& types = ray_set_types();
   if (std::find(types.begin(), types.end(), e.type) == types.end())
-    r.fail(r.get("type"), "type", fmt::format("unknown ray type '{}'; valid: {}", e.type,
-                                              fmt::join(types, ", ")));
+    r.fail(r.get("type"), "type",
+           fmt::format("unknown ray type '{}'; valid: {}", e.type, fmt::join(types, ", ")));
   if (e.type == "primary") {
     for (const char* key : {"width", "height"}) {
       const double v = r.number(key, 0, true);

@@ -22,19 +22,20 @@ void check_structure(const Bvh& bvh, std::size_t triangle_count) {
       continue;
     }
     if (node.index <= i || std::size_t(node.index) + 1 >= n)
-      throw InputError(fmt::format("bvh: node {} has children {} out of order or range", i,
-                                   node.index));
+      throw InputError(
+          fmt::format("bvh: node {} has children {} out of order or range", i, node.index));
     for (std::uint32_t c : {node.left(), node.right()}) {
       if (has_parent[c]) throw InputError(fmt::format("bvh: node {} has two parents", c));
       has_parent[c] = 1;
     }
   }
   for (std::size_t i = 1; i < n; ++i)
-    if (!has_parent[i]) throw InputError(fmt::format("bvh: node {} is not reached from the root", i));
+    if (!has_parent[i])
+      throw InputError(fmt::format("bvh: node {} is not reached from the root", i));
   for (std::size_t k = 0; k < bvh.refs.size(); ++k)
     if (bvh.refs[k] >= triangle_count)
-      throw InputError(fmt::format("bvh: reference {} names triangle {} of {}", k, bvh.refs[k],
-                                   triangle_count));
+      throw InputError(
+          fmt::format("bvh: reference {} names triangle {} of {}", k, bvh.refs[k], triangle_count));
 }
 
 }  // namespace
@@ -45,9 +46,8 @@ EpoIndex::EpoIndex(const Bvh& bvh, std::size_t triangle_count) {
   const auto& nodes = bvh.nodes;
   leaf_count_.assign(n, 0);
   for (std::size_t i = n; i-- > 0;)
-    leaf_count_[i] = nodes[i].is_leaf()
-                         ? 1
-                         : leaf_count_[nodes[i].left()] + leaf_count_[nodes[i].right()];
+    leaf_count_[i] =
+        nodes[i].is_leaf() ? 1 : leaf_count_[nodes[i].left()] + leaf_count_[nodes[i].right()];
 
   first_leaf_.assign(n, 0);
   depth_.assign(n, 0);
@@ -73,9 +73,11 @@ EpoIndex::EpoIndex(const Bvh& bvh, std::size_t triangle_count) {
   }
 
   offsets_.assign(triangle_count + 1, 0);
-  for (std::uint32_t t : bvh.refs) ++offsets_[t + 1];
+  for (std::uint32_t leaf : leaf_by_rank)
+    for (std::uint32_t k = nodes[leaf].index; k < nodes[leaf].index + nodes[leaf].count; ++k)
+      ++offsets_[bvh.refs[k] + 1];
   for (std::size_t t = 0; t < triangle_count; ++t) offsets_[t + 1] += offsets_[t];
-  ranks_.resize(bvh.refs.size());
+  ranks_.resize(offsets_.back());
   std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
   // Visiting the leaves by rank leaves every triangle's list sorted.
   for (std::uint32_t rank = 0; rank < leaf_by_rank.size(); ++rank) {

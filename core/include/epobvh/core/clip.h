@@ -24,6 +24,8 @@ Polygon to_polygon(const Triangle& t);
 // The part of `p` with sign * (x[axis] - pos) >= 0 (sign is +1 or -1): one plane of clip(), for
 // callers that know which planes cut the polygon (the EPO walk skips the others).
 Polygon clip_half(const Polygon& p, int axis, double pos, double sign);
+// The same into `out` (which must not be `p`), without copying the result.
+void clip_half(const Polygon& p, int axis, double pos, double sign, Polygon& out);
 
 // The part of polygon `p` inside the closed box `b` (n == 0 when they do not meet).
 Polygon clip(const Polygon& p, const Boxd& b);

@@ -23,8 +23,8 @@ struct SceneEntry {
 };
 
 struct RaySetEntry {
-  std::string type;  // one of ray_set_types() (measure.h)
-  std::uint64_t count = 0;  // primary: width * height
+  std::string type;                     // one of ray_set_types() (measure.h)
+  std::uint64_t count = 0;              // primary: width * height
   std::uint32_t width = 0, height = 0;  // primary only: the image the camera rays cover
   std::uint64_t seed = 1;
 };

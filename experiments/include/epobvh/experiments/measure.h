@@ -22,12 +22,13 @@ const std::vector<std::string>& ray_set_types();
 
 struct RaySetMeasurement {
   RaySetEntry set;
-  double nodes_per_ray = 0;   // inner-node visits (ray-box tests of the children pair count 1)
-  double tris_per_ray = 0;    // ray-triangle tests
-  double leaves_per_ray = 0;  // leaves visited
-  double m_mean = 0;          // measured cost per ray: c_t * nodes_per_ray + c_i * tris_per_ray
-  double lcv = 0;             // leaf count variability (metrics/traversal.h defines it)
-  double hit_rate = 0;        // fraction of rays that hit a triangle
+  double nodes_per_ray = 0;     // inner nodes visited (one pair of child-box tests each: c_t)
+  double tris_per_ray = 0;      // ray-triangle tests
+  double leaves_per_ray = 0;    // leaves visited
+  double m_mean = 0;            // measured cost per ray: c_t * nodes_per_ray + c_i * tris_per_ray
+  double m_stddev = 0;          // its population standard deviation over the rays
+  double lcv = 0;               // leaf count variability: std. deviation of leaves per ray
+  double hit_rate = 0;          // fraction of rays that hit a triangle
   double embree_agreement = 0;  // fraction of rays whose hit agrees with Embree's intersector
   double trace_seconds = 0;
 };
@@ -48,9 +49,10 @@ struct Heatmap {
 // A scene with its ray sets, generated once and shared by every tree measured on it.
 class SceneBench {
  public:
-  // `ray_dir`, when not empty, is where generated rays are saved (and reloaded from).
+  // `camera` (parse_camera() syntax, "" for default_camera()) aims the primary rays and the heat
+  // maps. `ray_dir`, when not empty, is where the generated rays are saved and reloaded from.
   SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
-             const std::string& ray_dir);
+             const std::string& camera, const std::string& ray_dir);
   ~SceneBench();
   SceneBench(const SceneBench&) = delete;
   SceneBench& operator=(const SceneBench&) = delete;

@@ -63,7 +63,7 @@ struct ModelFit {
 struct FitResult {
   std::size_t rows = 0;
   FitLoss loss = FitLoss::none;
-  Correlation sah, epo;  // of m with SAH alone and with EPO alone
+  Correlation sah, epo;   // of m with SAH alone and with EPO alone
   ModelFit proportional;  // m ≈ k * p
   bool has_intercept_model = false;
   ModelFit intercept;  // m ≈ c0 + k * p, when has_intercept_model

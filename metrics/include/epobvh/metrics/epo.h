@@ -34,10 +34,10 @@ struct EpoNode {
   std::uint32_t depth = 0;
   bool leaf = false;
   Boxf bounds;
-  double c_n = 0;           // c_t, or c_i * |n|
-  double area = 0;          // Area((S_P \ Q(n)) ∩ B_n)
-  double contribution = 0;  // C_n * area / A_P: this node's share of EPO
-  std::uint64_t overlapping = 0;    // triangles outside Q(n) with a piece of positive area in B_n
+  double c_n = 0;                     // c_t, or c_i * |n|
+  double area = 0;                    // Area((S_P \ Q(n)) ∩ B_n)
+  double contribution = 0;            // C_n * area / A_P: this node's share of EPO
+  std::uint64_t overlapping = 0;      // triangles outside Q(n) with a piece of positive area in B_n
   std::vector<EpoOverlap> triangles;  // the largest of those pieces, largest first
 };
 
@@ -47,10 +47,10 @@ struct EpoDepth {
 };
 
 struct EpoResult {
-  double epo = 0;     // inner + leaves
-  double inner = 0;   // the terms of inner nodes
-  double leaves = 0;  // the terms of leaves
-  double surface_area = 0;        // A_P
+  double epo = 0;                  // inner + leaves
+  double inner = 0;                // the terms of inner nodes
+  double leaves = 0;               // the terms of leaves
+  double surface_area = 0;         // A_P
   std::vector<EpoDepth> by_depth;  // by_depth[d]: the terms of the nodes at depth d (root 0)
   std::vector<double> node_area;   // Area((S_P \ Q(n)) ∩ B_n) for every node, by node index
   std::vector<EpoNode> worst;      // the largest contributions, largest first

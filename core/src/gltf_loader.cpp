@@ -1,0 +1,114 @@
+// glTF 2.0 (.gltf with embedded or external buffers, .glb) through assimp, which handles the JSON,
+// base64 buffers, accessors and sparse data. The node graph is flattened here, in double
+// precision, so that every instance of a mesh lands in world space.
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include <array>
+#include <assimp/Importer.hpp>
+#include <utility>
+#include <vector>
+
+#include "loaders.h"
+
+namespace epobvh::detail {
+namespace {
+
+using Matrix = std::array<std::array<double, 4>, 4>;
+
+Matrix to_double(const aiMatrix4x4& m) {
+  Matrix r;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) r[i][j] = m[i][j];
+  return r;
+}
+
+Matrix multiply(const Matrix& a, const Matrix& b) {
+  Matrix r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) r[i][j] += a[i][k] * b[k][j];
+  return r;
+}
+
+// assimp matrices are row-major with the translation in the last column.
+Vec3f transform(const Matrix& m, const aiVector3D& p) {
+  double out[3];
+  for (int i = 0; i < 3; ++i) out[i] = m[i][0] * p.x + m[i][1] * p.y + m[i][2] * p.z + m[i][3];
+  return {float(out[0]), float(out[1]), float(out[2])};
+}
+
+class Flattener {
+ public:
+  Flattener(const SourceFile& src, const aiScene& scene, TriangleCollector& out)
+      : src_(src), scene_(scene), out_(out) {}
+
+  // Depth first, children in file order: the triangle order is the same on every run.
+  void run() {
+    std::vector<std::pair<const aiNode*, Matrix>> stack;
+    stack.emplace_back(scene_.mRootNode, to_double(scene_.mRootNode->mTransformation));
+    while (!stack.empty()) {
+      const auto [node, world] = stack.back();
+      stack.pop_back();
+      for (unsigned i = 0; i < node->mNumMeshes; ++i) mesh(*node, world, node->mMeshes[i]);
+      for (unsigned i = node->mNumChildren; i-- > 0;) {
+        const aiNode* child = node->mChildren[i];
+        stack.emplace_back(child, multiply(world, to_double(child->mTransformation)));
+      }
+    }
+    if (skipped_ > 0)
+      out_.warn(fmt::format("{}: {} point or line primitive(s) ignored", src_.path, skipped_));
+  }
+
+ private:
+  void mesh(const aiNode& node, const Matrix& world, unsigned index) {
+    if (index >= scene_.mNumMeshes)
+      src_.fail(fmt::format("node '{}' refers to a missing mesh", node.mName.C_Str()));
+    const aiMesh& m = *scene_.mMeshes[index];
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++skipped_;
+        continue;
+      }
+      Vec3f p[3];
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= m.mNumVertices)
+          src_.fail(
+              fmt::format("mesh '{}' triangle {}: vertex index {} is out of range ({} "
+                          "vertices)",
+                          m.mName.C_Str(), f, face.mIndices[k], m.mNumVertices));
+        p[k] = transform(world, m.mVertices[face.mIndices[k]]);
+      }
+      out_.add(Triangle{p[0], p[1], p[2]}, [&] {
+        return fmt::format("mesh '{}' triangle {} in node '{}'", m.mName.C_Str(), f,
+                           node.mName.C_Str());
+      });
+    }
+  }
+
+  const SourceFile& src_;
+  const aiScene& scene_;
+  TriangleCollector& out_;
+  std::uint64_t skipped_ = 0;
+};
+
+}  // namespace
+
+void load_gltf(const SourceFile& src, TriangleCollector& out) {
+  Assimp::Importer importer;
+  const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  // From memory only when we had to decompress: then external buffers cannot be found, which the
+  // docs say; a plain file is read by path so that its .bin and other URIs resolve.
+  const aiScene* scene =
+      src.gzipped ? importer.ReadFileFromMemory(src.bytes.data(), src.bytes.size(), flags,
+                                                format_extension(src.path).c_str())
+                  : importer.ReadFile(src.path, flags);
+  if (!scene || !scene->mRootNode)
+    src.fail(fmt::format("cannot read it as glTF: {}", importer.GetErrorString()));
+  Flattener(src, *scene, out).run();
+}
+
+}  // namespace epobvh::detail

@@ -1,0 +1,171 @@
+// The adapter between the experiment runner and the metric libraries: the only file that knows
+// their API. Per scene it generates the rays once (or reloads them) and traces them once with
+// Embree's intersector; per tree it computes SAH, exact EPO and the counting traversal of every
+// set, whose hits are compared with the stored Embree hits.
+
+#include "epobvh/experiments/measure.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "epobvh/core/error.h"
+#include "epobvh/metrics/camera.h"
+#include "epobvh/metrics/embree_reference.h"
+#include "epobvh/metrics/epo.h"
+#include "epobvh/metrics/ray_stats.h"
+#include "epobvh/metrics/rays.h"
+#include "epobvh/metrics/trace.h"
+
+namespace epobvh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+RaySetSpec to_spec(const RaySetEntry& e) {
+  RaySetSpec s =
+      parse_ray_spec(e.type == "primary" ? fmt::format("primary:{}x{}", e.width, e.height)
+                                         : fmt::format("{}:{}", e.type, e.count))
+          .front();
+  return s;
+}
+
+RayOptions ray_options(const Scene& scene, const std::string& camera, std::uint64_t seed) {
+  RayOptions o;
+  o.seed = seed;
+  if (!camera.empty()) {
+    const Boxf bounds = summarize(scene).bounds;
+    o.camera = parse_camera(camera, "camera", default_camera(bounds));
+    o.has_camera = true;
+  }
+  return o;
+}
+
+// The saved rays, if they are there, belong to this scene and are the sets asked for.
+bool matches(const RayFile& f, const Scene& scene, const std::vector<RaySetEntry>& entries) {
+  if (f.scene_fingerprint != fingerprint(scene.triangles) || f.sets.size() != entries.size())
+    return false;
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    if (to_string(f.sets[i].kind) != entries[i].type || f.sets[i].seed != entries[i].seed ||
+        f.sets[i].rays.size() != entries[i].count)
+      return false;
+  return true;
+}
+
+std::vector<RaySet> make_rays(const Scene& scene, const std::vector<RaySetEntry>& entries,
+                              const std::string& camera, const std::string& ray_dir) {
+  const std::string file = ray_dir.empty() ? "" : ray_dir + "/rays.bin";
+  if (!file.empty() && std::filesystem::exists(file)) {
+    try {
+      RayFile f = read_rays(file);
+      if (matches(f, scene, entries)) return std::move(f.sets);
+    } catch (const InputError&) {
+      // A truncated file from an interrupted run: generate the rays again.
+    }
+  }
+  RayFile f;
+  f.scene_fingerprint = fingerprint(scene.triangles);
+  for (const RaySetEntry& e : entries)
+    f.sets.push_back(
+        generate_rays(scene.triangles, to_spec(e), ray_options(scene, camera, e.seed)));
+  if (!file.empty()) {
+    std::filesystem::create_directories(ray_dir);
+    const std::string tmp = file + ".tmp";
+    write_rays(tmp, f);
+    std::filesystem::rename(tmp, file);
+  }
+  return std::move(f.sets);
+}
+
+}  // namespace
+
+const std::vector<std::string>& ray_set_types() {
+  static const std::vector<std::string> t = {to_string(RayKind::primary),
+                                             to_string(RayKind::diffuse), to_string(RayKind::ao)};
+  return t;
+}
+
+struct SceneBench::Impl {
+  Scene scene;
+  std::vector<RaySetEntry> entries;
+  CostConstants cost;
+  std::string camera;
+  std::vector<RaySet> rays;
+  std::vector<std::vector<float>> embree_t;  // Embree's hit distance per set and ray
+  double prepare_seconds = 0;
+};
+
+SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
+                       const std::string& camera, const std::string& ray_dir)
+    : impl_(std::make_unique<Impl>()) {
+  const auto start = Clock::now();
+  Impl& b = *impl_;
+  b.scene = std::move(scene);
+  b.entries = rays;
+  b.cost = cost;
+  b.camera = camera;
+  b.rays = make_rays(b.scene, rays, camera, ray_dir);
+  const EmbreeReference embree(b.scene.triangles);
+  for (const RaySet& set : b.rays) b.embree_t.push_back(embree.trace(set).t);
+  b.prepare_seconds = since(start);
+}
+
+SceneBench::~SceneBench() = default;
+
+const Scene& SceneBench::scene() const { return impl_->scene; }
+double SceneBench::prepare_seconds() const { return impl_->prepare_seconds; }
+
+TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
+  const Impl& b = *impl_;
+  TreeMeasurement m;
+  m.stats = tree_stats(bvh, b.cost);
+  const auto epo_start = Clock::now();
+  EpoOptions eo;
+  eo.cost = b.cost;
+  eo.worst = 0;
+  m.epo = epo(bvh, b.scene.triangles, eo).epo;
+  m.epo_seconds = since(epo_start);
+
+  const Traverser tree(bvh, b.scene.triangles);
+  for (std::size_t i = 0; i < b.rays.size(); ++i) {
+    const TraceCounts counts = trace(tree, b.rays[i]);
+    const RayTypeStats s = ray_stats(b.rays[i], counts, b.cost);
+    RaySetMeasurement r;
+    r.set = b.entries[i];
+    r.nodes_per_ray = s.mean_inner;
+    r.tris_per_ray = s.mean_tris;
+    r.leaves_per_ray = s.mean_leaves;
+    r.m_mean = s.mean_cost;
+    r.m_stddev = s.stddev_cost;
+    r.lcv = s.lcv;
+    r.hit_rate = s.rays ? double(s.hits) / double(s.rays) : 0;
+    r.embree_agreement = agreement(b.rays[i], counts.t, b.embree_t[i]);
+    r.trace_seconds = counts.seconds;
+    m.rays.push_back(r);
+  }
+  return m;
+}
+
+Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
+  const Impl& b = *impl_;
+  RaySetSpec spec;
+  spec.kind = RayKind::primary;
+  spec.width = std::uint32_t(width);
+  spec.height = std::uint32_t(height);
+  spec.count = spec.width * std::uint64_t(spec.height);
+  const RaySet rays = generate_rays(b.scene.triangles, spec, ray_options(b.scene, b.camera, 1));
+  const Traverser tree(bvh, b.scene.triangles);
+  Heatmap h;
+  h.width = width;
+  h.height = height;
+  h.cost = ray_costs(trace(tree, rays), b.cost);
+  return h;
+}
+
+}  // namespace epobvh

@@ -1,0 +1,172 @@
+#include "epobvh/experiments/report.h"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "epobvh/core/error.h"
+#include "epobvh/experiments/results.h"
+#include "epobvh/fit/fit.h"
+
+namespace epobvh {
+
+namespace {
+
+// NaN (a standard error on a bound) becomes null in the JSON and an empty CSV field.
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+}
+
+nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays,
+                               const std::vector<FitRow>& population) {
+  nlohmann::ordered_json g;
+  g["scene"] = scene;
+  g["rays"] = rays;
+  g["trees"] = population.size();
+  FitResult f;
+  try {
+    f = fit_alpha(population);
+  } catch (const InputError& e) {
+    g["note"] = e.what();
+    return g;
+  }
+  const ModelFit& p = f.proportional;
+  g["alpha"] = number(p.alpha);
+  g["alpha_se"] = number(p.alpha_se);
+  g["k"] = number(p.k);
+  g["k_se"] = number(p.k_se);
+  g["alpha_at_bound"] = p.alpha_at_bound;
+  g["r2"] = number(p.r2);
+  g["sigma"] = number(p.sigma);
+  g["pearson_sah"] = number(f.sah.pearson);
+  g["spearman_sah"] = number(f.sah.spearman);
+  g["pearson_epo"] = number(f.epo.pearson);
+  g["spearman_epo"] = number(f.epo.spearman);
+  g["pearson_p"] = number(p.predictor.pearson);
+  g["spearman_p"] = number(p.predictor.spearman);
+  g["loo_rmse"] = number(p.loo_rmse);
+  g["loo_mean_relative_error"] = number(p.loo_mean_relative_error);
+  if (f.has_intercept_model) {
+    const ModelFit& i = f.intercept;
+    g["intercept_alpha"] = number(i.alpha);
+    g["intercept_alpha_se"] = number(i.alpha_se);
+    g["intercept_k"] = number(i.k);
+    g["intercept_c0"] = number(i.c0);
+    g["intercept_c0_se"] = number(i.c0_se);
+    g["delta_aicc"] = number(f.delta_aicc);
+    g["intercept_preferred"] = f.intercept_preferred;
+  }
+  g["note"] = f.preference;
+  return g;
+}
+
+const std::vector<std::string>& fit_columns() {
+  static const std::vector<std::string> c = {"scene",
+                                             "rays",
+                                             "trees",
+                                             "alpha",
+                                             "alpha_se",
+                                             "k",
+                                             "k_se",
+                                             "alpha_at_bound",
+                                             "r2",
+                                             "sigma",
+                                             "pearson_sah",
+                                             "spearman_sah",
+                                             "pearson_epo",
+                                             "spearman_epo",
+                                             "pearson_p",
+                                             "spearman_p",
+                                             "loo_rmse",
+                                             "loo_mean_relative_error",
+                                             "intercept_alpha",
+                                             "intercept_alpha_se",
+                                             "intercept_k",
+                                             "intercept_c0",
+                                             "intercept_c0_se",
+                                             "delta_aicc",
+                                             "intercept_preferred",
+                                             "note"};
+  return c;
+}
+
+// Runs argv[0] with the arguments (no shell, so paths need no quoting); returns the exit status.
+int run(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw InputError("cannot start a process for the report");
+  if (pid == 0) {
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string report_script(const ReportOptions& o) {
+  if (!o.script.empty()) return o.script;
+  if (const char* env = std::getenv("EPOBVH_REPORT_SCRIPT")) return env;
+  for (const char* candidate : {EPOBVH_REPORT_SCRIPT_SOURCE, EPOBVH_REPORT_SCRIPT_INSTALLED})
+    if (std::filesystem::is_regular_file(candidate)) return candidate;
+  throw InputError(
+      fmt::format("the report script is in neither {} nor {}; set EPOBVH_REPORT_SCRIPT",
+                  EPOBVH_REPORT_SCRIPT_SOURCE, EPOBVH_REPORT_SCRIPT_INSTALLED));
+}
+
+constexpr const char* install_hint =
+    "the report needs Debian's Python 3 with matplotlib, pandas and numpy: sudo apt-get install "
+    "python3-matplotlib python3-pandas python3-numpy (or run scripts/setup.sh)";
+
+}  // namespace
+
+nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
+  std::vector<std::pair<std::string, std::string>> groups;
+  std::map<std::pair<std::string, std::string>, std::vector<FitRow>> populations;
+  for (const auto& r : rows) {
+    const auto key =
+        std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
+    auto [it, fresh] = populations.try_emplace(key);
+    if (fresh) groups.push_back(key);
+    FitRow f;
+    f.sah = r.at("sah").get<double>();
+    f.epo = r.at("epo").get<double>();
+    f.m = r.at("m_mean").get<double>();
+    f.label = r.at("tree").get<std::string>();
+    it->second.push_back(std::move(f));
+  }
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& g : groups) out.push_back(fit_row(g.first, g.second, populations[g]));
+  return out;
+}
+
+std::string write_report(const std::string& dir, const ReportOptions& options) {
+  const std::string results = dir + "/results.json";
+  std::ifstream in(results, std::ios::binary);
+  if (!in)
+    throw InputError(fmt::format("{}: no results (run `epobvh experiment run` first)", results));
+  const nlohmann::ordered_json rows = nlohmann::ordered_json::parse(in, nullptr, false);
+  if (rows.is_discarded() || !rows.is_array() || rows.empty())
+    throw InputError(fmt::format("{}: not a results file, or no rows", results));
+
+  const nlohmann::ordered_json fits = fit_groups(rows);
+  write_csv(dir + "/fit.csv", fit_columns(), fits);
+  write_file_atomically(dir + "/fit.json", fits.dump(1) + "\n");
+
+  if (!std::filesystem::is_regular_file(options.python) ||
+      run({options.python, "-c", "import matplotlib, pandas, numpy"}) != 0)
+    throw InputError(fmt::format("{}: {}", options.python, install_hint));
+  const std::string script = report_script(options);
+  if (run({options.python, script, dir}) != 0)
+    throw InputError(fmt::format("{} {} failed (its messages are above)", script, dir));
+  return dir + "/report/report.md";
+}
+
+}  // namespace epobvh

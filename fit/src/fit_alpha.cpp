@@ -1,0 +1,173 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "epobvh/core/error.h"
+#include "epobvh/fit/correlation.h"
+#include "epobvh/fit/fit.h"
+#include "estimate.h"
+
+namespace epobvh {
+namespace {
+
+using fit_detail::Estimate;
+
+void check_options(const FitOptions& options) {
+  if (!(options.loss_scale >= 0) || !std::isfinite(options.loss_scale))
+    throw InputError(fmt::format(
+        "fit: loss_scale is {}; it must be > 0, or 0 for the automatic scale", options.loss_scale));
+}
+
+std::vector<double> predictor(std::span<const FitRow> rows, double alpha) {
+  std::vector<double> p;
+  for (const FitRow& r : rows) p.push_back((1 - alpha) * r.sah + alpha * r.epo);
+  return p;
+}
+
+std::vector<double> column_m(std::span<const FitRow> rows) {
+  std::vector<double> m;
+  for (const FitRow& r : rows) m.push_back(r.m);
+  return m;
+}
+
+Correlation correlation(std::span<const double> x, std::span<const double> m) {
+  return {pearson(x, m), spearman(x, m)};
+}
+
+// Goodness of fit and the Gaussian information criteria. K = parameters + 1 counts the residual
+// variance as well (Burnham & Anderson); AICc is +inf when n <= K + 1 (too few trees to judge).
+void goodness(std::span<const FitRow> rows, const Estimate& e, ModelFit& f) {
+  const double n = double(rows.size()), p = double(f.parameters);
+  double sw = 0, swm = 0;
+  for (const FitRow& r : rows) {
+    sw += r.weight;
+    swm += r.weight * r.m;
+  }
+  const double mean = swm / sw;
+  double ssr = 0, sst = 0;
+  for (const FitRow& r : rows) {
+    const double e_i = r.m - fit_detail::predict(e, r.sah, r.epo);
+    ssr += r.weight * e_i * e_i;
+    sst += r.weight * (r.m - mean) * (r.m - mean);
+  }
+  f.ssr = ssr;
+  f.sigma = std::sqrt(ssr / (n - p));
+  f.r2 = 1 - ssr / sst;
+  f.adjusted_r2 = 1 - (1 - f.r2) * (n - 1) / (n - p);
+  const double big_k = p + 1;
+  const double log_likelihood_term = n * std::log(ssr / n);
+  f.aicc = n > big_k + 1
+               ? log_likelihood_term + 2 * big_k + 2 * big_k * (big_k + 1) / (n - big_k - 1)
+               : std::numeric_limits<double>::infinity();
+  f.bic = log_likelihood_term + big_k * std::log(n);
+  const std::vector<double> m = column_m(rows), x = predictor(rows, f.alpha);
+  f.predictor = correlation(x, m);
+}
+
+// Refit without each tree in turn (same model, same robust scale) and predict it.
+void leave_one_out(std::span<const FitRow> rows, bool intercept, FitLoss loss, double scale,
+                   ModelFit& f) {
+  if (rows.size() < f.parameters + 2) {
+    f.loo_note =
+        fmt::format("leave-one-out needs at least {} trees, got {}", f.parameters + 2, rows.size());
+    return;
+  }
+  double sse = 0, relative = 0;
+  std::vector<FitRow> subset;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    subset.assign(rows.begin(), rows.begin() + std::ptrdiff_t(i));
+    subset.insert(subset.end(), rows.begin() + std::ptrdiff_t(i) + 1, rows.end());
+    Estimate e;
+    try {
+      fit_detail::check_population(subset, intercept);
+      e = fit_detail::estimate(subset, intercept, loss, scale, false);
+    } catch (const InputError& error) {
+      f.loo_note = fmt::format("leave-one-out: without row {}: {}", i + 1, error.what());
+      return;
+    }
+    const double err = rows[i].m - fit_detail::predict(e, rows[i].sah, rows[i].epo);
+    sse += err * err;
+    relative += std::abs(err) / std::abs(rows[i].m);
+  }
+  const double n = double(rows.size());
+  f.loo_rmse = std::sqrt(sse / n);
+  f.loo_mean_relative_error = relative / n;  // inf or NaN if some m is 0: undefined then
+}
+
+std::string preference(const FitResult& r) {
+  const ModelFit &a = r.proportional, &b = r.intercept;
+  const std::string loo =
+      fmt::format("LOO RMSE {:.4g} (m = k*p) vs {:.4g} (m = c0 + k*p)", a.loo_rmse, b.loo_rmse);
+  if (std::isnan(r.delta_aicc))
+    return fmt::format("m = k*p (the simpler model): AICc cannot separate the models here; {}",
+                       loo);
+  if (r.intercept_preferred)
+    return fmt::format("m = c0 + k*p: the intercept lowers AICc by {:.3g} (> 2); {}", r.delta_aicc,
+                       loo);
+  return fmt::format(
+      "m = k*p: AICc(c0 + k*p) - AICc(k*p) = {:+.3g}, the intercept needs < -2 to win; {}",
+      -r.delta_aicc, loo);
+}
+
+}  // namespace
+
+const char* to_string(FitLoss loss) {
+  switch (loss) {
+    case FitLoss::huber:
+      return "huber";
+    case FitLoss::cauchy:
+      return "cauchy";
+    case FitLoss::none:
+      break;
+  }
+  return "none";
+}
+
+ModelFit fit_model(std::span<const FitRow> rows, bool intercept, const FitOptions& options) {
+  check_options(options);
+  fit_detail::check_population(rows, intercept);
+  double scale = 0;
+  if (options.loss != FitLoss::none)
+    scale = options.loss_scale > 0
+                ? options.loss_scale
+                : fit_detail::automatic_loss_scale(rows, intercept, options.loss);
+  const Estimate e = fit_detail::estimate(rows, intercept, options.loss, scale, true);
+  ModelFit f;
+  f.intercept = intercept;
+  f.parameters = intercept ? 3 : 2;
+  f.alpha = e.alpha;
+  f.k = e.k;
+  f.c0 = e.c0;
+  f.alpha_se = e.alpha_se;
+  f.k_se = e.k_se;
+  f.c0_se = e.c0_se;
+  f.alpha_at_bound = e.alpha_at_bound;
+  f.k_at_bound = e.k_at_bound;
+  f.loss_scale = scale;
+  f.iterations = e.iterations;
+  goodness(rows, e, f);
+  if (options.leave_one_out) leave_one_out(rows, intercept, options.loss, scale, f);
+  return f;
+}
+
+FitResult fit_alpha(std::span<const FitRow> rows, const FitOptions& options) {
+  FitResult r;
+  r.rows = rows.size();
+  r.loss = options.loss;
+  r.proportional = fit_model(rows, false, options);
+  const std::vector<double> m = column_m(rows), sah = predictor(rows, 0), epo = predictor(rows, 1);
+  r.sah = correlation(sah, m);
+  r.epo = correlation(epo, m);
+  if (!options.with_intercept) return r;
+  r.has_intercept_model = true;
+  r.intercept = fit_model(rows, true, options);
+  // Both AICc infinite (too few trees) or both -inf (exact fits) leave the difference NaN.
+  r.delta_aicc = r.proportional.aicc - r.intercept.aicc;
+  r.intercept_preferred = r.delta_aicc > 2;
+  r.preference = preference(r);
+  return r;
+}
+
+}  // namespace epobvh

@@ -1,0 +1,143 @@
+// The tidy results CSV is simple (a header, one record per line, RFC 4180 quoting, no line breaks
+// inside fields) and none of the project's Debian dependencies reads CSV, so it is read here: a
+// few dozen lines that also let every error name the file, line and column.
+
+#include "epobvh/fit/fit_csv.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <string_view>
+
+#include "epobvh/core/error.h"
+
+namespace epobvh {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+// Fields of one record. Quoted fields may hold commas and doubled quotes ("").
+std::vector<std::string> split_record(std::string_view line, const std::string& where) {
+  std::vector<std::string> fields;
+  std::size_t i = 0;
+  while (true) {
+    std::string field;
+    const std::size_t start = line.find_first_not_of(" \t", i);
+    if (start != std::string_view::npos && line[start] == '"') {
+      std::size_t j = start + 1;
+      while (true) {
+        if (j >= line.size())
+          throw InputError(
+              fmt::format("{}, field {}: unterminated quoted field", where, fields.size() + 1));
+        if (line[j] == '"') {
+          if (j + 1 < line.size() && line[j + 1] == '"') {
+            field += '"';
+            j += 2;
+            continue;
+          }
+          break;
+        }
+        field += line[j++];
+      }
+      i = line.find_first_not_of(" \t", j + 1);
+      if (i != std::string_view::npos && line[i] != ',')
+        throw InputError(
+            fmt::format("{}, field {}: text after the closing quote", where, fields.size() + 1));
+    } else {
+      const std::size_t comma = line.find(',', i);
+      field = trim(line.substr(i, comma == std::string_view::npos ? comma : comma - i));
+      i = comma;
+    }
+    fields.push_back(std::move(field));
+    if (i == std::string_view::npos) return fields;
+    ++i;  // past the comma
+  }
+}
+
+struct Columns {
+  std::map<std::string, std::size_t> index;
+  std::size_t count = 0;
+  std::optional<std::size_t> find(const std::string& name) const {
+    const auto it = index.find(name);
+    return it == index.end() ? std::nullopt : std::optional<std::size_t>(it->second);
+  }
+};
+
+Columns read_header(const std::vector<std::string>& fields, const std::string& path) {
+  Columns c;
+  c.count = fields.size();
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    if (!c.index.emplace(fields[i], i).second)
+      throw InputError(
+          fmt::format("{}:1, column {}: duplicate column name '{}'", path, i + 1, fields[i]));
+  for (const char* required : {"scene", "rays", "sah", "epo", "m_mean"})
+    if (!c.find(required))
+      throw InputError(fmt::format(
+          "{}:1: missing column '{}' (needs scene, rays, sah, epo, m_mean)", path, required));
+  return c;
+}
+
+double number(const std::vector<std::string>& fields, std::size_t column, const char* name,
+              const std::string& where) {
+  const std::string& text = fields[column];
+  double value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty() ||
+      !std::isfinite(value))
+    throw InputError(fmt::format("{}, column {} ({}): '{}' is not a finite number", where,
+                                 column + 1, name, text));
+  return value;
+}
+
+}  // namespace
+
+std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
+                                      const std::string& rays) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the fit input", path));
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(fmt::format("{}: empty file, no header", path));
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const Columns c = read_header(split_record(line, path + ":1"), path);
+  const std::size_t scene_c = *c.find("scene"), rays_c = *c.find("rays"), sah_c = *c.find("sah"),
+                    epo_c = *c.find("epo"), m_c = *c.find("m_mean");
+  const std::optional<std::size_t> weight_c = c.find("weight"), tree_c = c.find("tree");
+
+  std::vector<FitRow> rows;
+  std::set<std::string> scenes, ray_types;
+  for (std::size_t number_of_line = 2; std::getline(in, line); ++number_of_line) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty()) continue;
+    const std::string where = fmt::format("{}:{}", path, number_of_line);
+    const std::vector<std::string> f = split_record(line, where);
+    if (f.size() != c.count)
+      throw InputError(fmt::format("{}: {} fields, the header has {}", where, f.size(), c.count));
+    scenes.insert(f[scene_c]);
+    ray_types.insert(f[rays_c]);
+    if (f[scene_c] != scene || f[rays_c] != rays) continue;
+    FitRow r;
+    r.sah = number(f, sah_c, "sah", where);
+    r.epo = number(f, epo_c, "epo", where);
+    r.m = number(f, m_c, "m_mean", where);
+    if (weight_c) r.weight = number(f, *weight_c, "weight", where);
+    r.label = tree_c ? f[*tree_c] : where;
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty())
+    throw InputError(fmt::format("{}: no row has scene '{}' and rays '{}' (scenes: {}; rays: {})",
+                                 path, scene, rays, fmt::join(scenes, ", "),
+                                 fmt::join(ray_types, ", ")));
+  return rows;
+}
+
+}  // namespace epobvh

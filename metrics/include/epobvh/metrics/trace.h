@@ -1,0 +1,27 @@
+#pragma once
+// Tracing a whole ray set with the counting kernel, in parallel: every ray's counts and hit land
+// in its own slot, so the result is the same for any thread count.
+
+#include <vector>
+
+#include "epobvh/metrics/rays.h"
+#include "epobvh/metrics/traversal.h"
+
+namespace epobvh {
+
+struct TraceCounts {
+  std::vector<RayCounts> counts;  // per ray
+  // Per ray: the hit distance (closest-hit kinds) or the distance of the hit that stopped the
+  // any-hit traversal (ao); +inf for a miss.
+  std::vector<float> t;
+  double seconds = 0;  // wall time of the traversal alone
+};
+
+// Closest-hit for primary and diffuse sets, any-hit for ao. Uses the threads the caller allows
+// (ThreadLimit).
+TraceCounts trace(const Traverser& tree, const RaySet& rays);
+
+// Per-ray measured cost m = c_t * inner + c_i * tris, e.g. for a heat map.
+std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost);
+
+}  // namespace epobvh

@@ -1,0 +1,132 @@
+#include "epobvh/metrics/embree_reference.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
+#include "epobvh/core/parallel.h"
+
+namespace epobvh {
+
+namespace {
+
+void on_error(void* user, RTCError code, const char* message) {
+  auto* first = static_cast<std::string*>(user);
+  if (first->empty()) *first = fmt::format("Embree error {}: {}", int(code), message);
+}
+
+}  // namespace
+
+struct EmbreeReference::Impl {
+  std::string error;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+
+  void check() const {
+    if (!error.empty()) throw std::runtime_error(error);
+  }
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+EmbreeReference::EmbreeReference(const std::vector<Triangle>& triangles)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.device = rtcNewDevice(nullptr);
+  if (!m.device) throw std::runtime_error("Embree: rtcNewDevice failed");
+  rtcSetDeviceErrorFunction(m.device, on_error, &m.error);
+  m.scene = rtcNewScene(m.device);
+  rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  const std::size_t n = triangles.size();
+  // Embree pads buffers it allocates itself so that its 16-byte loads stay inside them.
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                        RTC_FORMAT_FLOAT3, 12, 3 * n));
+  auto* idx = static_cast<std::uint32_t*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, n));
+  m.check();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(v + 9 * i, &triangles[i], sizeof(Triangle));
+    for (int k = 0; k < 3; ++k) idx[3 * i + k] = std::uint32_t(3 * i + k);
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(m.scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(m.scene);
+  m.check();
+}
+
+EmbreeReference::~EmbreeReference() = default;
+
+EmbreeReference::Result EmbreeReference::trace(const RaySet& rays) const {
+  const std::size_t n = rays.rays.size();
+  Result out;
+  out.t.assign(n, 0.0f);
+  out.triangle.assign(n, UINT32_MAX);
+  const bool occlusion = any_hit(rays.kind);
+  RTCScene scene = impl_->scene;
+  const auto start = std::chrono::steady_clock::now();
+  parallel_chunks(n, 1024, [&](std::size_t b, std::size_t e) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (std::size_t i = b; i < e; ++i) {
+      const Ray& r = rays.rays[i];
+      RTCRayHit rh;
+      rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin, r.dir.x, r.dir.y, r.dir.z, 0.0f,
+                r.tmax,  0xFFFFFFFFu, 0, 0};
+      constexpr float inf = std::numeric_limits<float>::infinity();
+      if (occlusion) {
+        rtcOccluded1(scene, &ctx, &rh.ray);
+        out.t[i] = rh.ray.tfar == -inf ? 0.0f : inf;
+        continue;
+      }
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      out.t[i] = hit ? rh.ray.tfar : inf;
+      out.triangle[i] = hit ? rh.hit.primID : UINT32_MAX;
+    }
+  });
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  impl_->check();
+  return out;
+}
+
+namespace {
+
+float max_abs(const Vec3f& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
+
+}  // namespace
+
+bool agrees(RayKind kind, const Ray& ray, float ours, float embree, bool strict) {
+  const bool a = std::isfinite(ours), b = std::isfinite(embree);
+  if (a != b) return false;
+  if (!a || any_hit(kind)) return true;
+  double scale = std::max(std::fabs(double(ours)), std::fabs(double(embree)));
+  if (!strict) {
+    const float coords = std::max(max_abs(ray.org), max_abs(ray.org + ray.dir * embree));
+    scale = std::max(scale, 0.01 * double(coords));
+  }
+  return std::fabs(double(ours) - double(embree)) <= 1e-4 * scale;
+}
+
+double agreement(const RaySet& rays, const std::vector<float>& ours,
+                 const std::vector<float>& embree, bool strict) {
+  if (ours.size() != embree.size() || ours.size() != rays.rays.size())
+    throw std::invalid_argument("agreement: sizes differ");
+  if (ours.empty()) return 1.0;
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i)
+    same += agrees(rays.kind, rays.rays[i], ours[i], embree[i], strict);
+  return double(same) / double(ours.size());
+}
+
+}  // namespace epobvh

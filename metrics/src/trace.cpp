@@ -1,0 +1,33 @@
+#include "epobvh/metrics/trace.h"
+
+#include <chrono>
+
+#include "epobvh/core/parallel.h"
+
+namespace epobvh {
+
+TraceCounts trace(const Traverser& tree, const RaySet& rays) {
+  const std::size_t n = rays.rays.size();
+  TraceCounts out;
+  out.counts.assign(n, RayCounts{});
+  out.t.assign(n, 0.0f);
+  const bool occlusion = any_hit(rays.kind);
+  const auto start = std::chrono::steady_clock::now();
+  parallel_chunks(n, 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Ray& r = rays.rays[i];
+      const Hit h = occlusion ? tree.occluded(r, out.counts[i]) : tree.intersect(r, out.counts[i]);
+      out.t[i] = h.t;
+    }
+  });
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost) {
+  std::vector<float> m(counts.counts.size());
+  for (std::size_t i = 0; i < m.size(); ++i) m[i] = float(counts.counts[i].cost(cost));
+  return m;
+}
+
+}  // namespace epobvh

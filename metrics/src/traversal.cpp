@@ -1,0 +1,145 @@
+#include "epobvh/metrics/traversal.h"
+
+#include <fmt/format.h>
+
+#include "epobvh/core/error.h"
+#include "epobvh/metrics/watertight.h"
+
+namespace epobvh {
+
+namespace {
+
+// gamma(n) = n u / (1 - n u) with u = 2^-24 (Pharr, Jakob and Humphreys, PBR 3.9): the bound on
+// the relative rounding error of the slab distances.
+constexpr float kGamma3 = 3.0f * 0x1p-24f / (1.0f - 3.0f * 0x1p-24f);
+constexpr float kExitScale = 1.0f + 2.0f * kGamma3;
+
+// What the slab test needs per ray; hand-written because it runs for every node visit of every
+// ray: the inverse direction and, per axis, the offset (0 or 3) of the near plane in the box's
+// {lo, hi} float array, so that no per-axis min/max or swap is needed.
+struct SlabRay {
+  Vec3f org, inv;
+  int near[3], far[3];
+
+  explicit SlabRay(const Ray& r) : org(r.org) {
+    inv = {1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z};
+    for (int k = 0; k < 3; ++k) {
+      near[k] = (&inv.x)[k] >= 0 ? k : k + 3;
+      far[k] = (&inv.x)[k] >= 0 ? k + 3 : k;
+    }
+  }
+
+  // Entry distance into `b` if the segment [tmin, tmax] overlaps it, else +inf. An axis whose
+  // direction is zero gives 0 * inf = NaN when the origin lies on a slab plane; the comparisons
+  // below are written so that NaN never narrows the interval (the conservative choice).
+  float enter(const Boxf& b, float tmin, float tmax) const {
+    const float* f = &b.lo.x;
+    float tn = tmin, tf = tmax;
+    for (int k = 0; k < 3; ++k) {
+      const float o = (&org.x)[k], i = (&inv.x)[k];
+      const float t0 = (f[near[k]] - o) * i;
+      const float t1 = (f[far[k]] - o) * i * kExitScale;
+      tn = t0 > tn ? t0 : tn;
+      tf = t1 < tf ? t1 : tf;
+    }
+    return tn <= tf ? tn : std::numeric_limits<float>::infinity();
+  }
+};
+
+std::uint32_t inner_depth(const Bvh& bvh) {
+  std::uint32_t d = 0;
+  const std::vector<std::uint32_t> depth = depths(bvh);
+  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
+    if (bvh.nodes[i].is_leaf()) d = std::max(d, depth[i]);
+  return d;
+}
+
+}  // namespace
+
+Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
+    : nodes_(bvh.nodes), ids_(bvh.refs) {
+  if (nodes_.empty()) throw InputError("cannot trace an empty tree");
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const BvhNode& n = nodes_[i];
+    const std::uint64_t end = std::uint64_t(n.index) + (n.is_leaf() ? n.count : 2);
+    if (end > (n.is_leaf() ? ids_.size() : nodes_.size()) || (!n.is_leaf() && n.index <= i))
+      throw InputError(fmt::format("tree node {} points outside the tree", i));
+  }
+  tris_.reserve(ids_.size());
+  for (std::uint32_t id : ids_) {
+    if (id >= triangles.size())
+      throw InputError(fmt::format("tree refers to triangle {} of a scene of {}", id,
+                                   triangles.size()));
+    tris_.push_back(triangles[id]);
+  }
+  depth_ = inner_depth(bvh);
+}
+
+Hit Traverser::intersect(const Ray& ray, RayCounts& counts) const { return trace<false>(ray, counts); }
+Hit Traverser::occluded(const Ray& ray, RayCounts& counts) const { return trace<true>(ray, counts); }
+
+template <bool AnyHit>
+Hit Traverser::trace(const Ray& ray, RayCounts& counts) const {
+  // One entry per level at most is pushed: a small fixed stack covers all but freak trees.
+  constexpr std::uint32_t kFixed = 64;
+  if (depth_ < kFixed) {
+    TraversalStackEntry stack[kFixed];
+    return trace_with_stack<AnyHit>(ray, counts, stack);
+  }
+  std::vector<TraversalStackEntry> stack(depth_ + 1);
+  return trace_with_stack<AnyHit>(ray, counts, stack.data());
+}
+
+template <bool AnyHit>
+Hit Traverser::trace_with_stack(const Ray& ray, RayCounts& counts,
+                                TraversalStackEntry* stack) const {
+  const SlabRay slab(ray);
+  const WatertightRay wt(ray);
+  Hit hit;
+  float tmax = ray.tmax;
+  const float tmin = ray.tmin;
+  if (slab.enter(nodes_[0].bounds, tmin, tmax) == std::numeric_limits<float>::infinity())
+    return hit;
+  std::uint32_t sp = 0, node = 0;
+  for (;;) {
+    const BvhNode& n = nodes_[node];
+    if (!n.is_leaf()) {
+      ++counts.inner;
+      const float tl = slab.enter(nodes_[n.left()].bounds, tmin, tmax);
+      const float tr = slab.enter(nodes_[n.right()].bounds, tmin, tmax);
+      const bool hl = tl != std::numeric_limits<float>::infinity();
+      const bool hr = tr != std::numeric_limits<float>::infinity();
+      if (hl && hr) {
+        const bool left_first = tl <= tr;
+        stack[sp++] = {left_first ? n.right() : n.left(), left_first ? tr : tl};
+        node = left_first ? n.left() : n.right();
+        continue;
+      }
+      if (hl || hr) {
+        node = hl ? n.left() : n.right();
+        continue;
+      }
+    } else {
+      ++counts.leaves;
+      for (std::uint32_t k = n.index, e = n.index + n.count; k < e; ++k) {
+        ++counts.tris;
+        const float t = watertight_hit(wt, tris_[k], tmin, tmax);
+        if (t == std::numeric_limits<float>::infinity()) continue;
+        hit = {t, ids_[k]};
+        if constexpr (AnyHit) return hit;
+        tmax = t;
+      }
+    }
+    // Pop the next node the ray still reaches before the current hit.
+    for (;;) {
+      if (sp == 0) return hit;
+      const TraversalStackEntry& e = stack[--sp];
+      if (e.t <= tmax) {
+        node = e.node;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace epobvh

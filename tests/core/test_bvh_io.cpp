@@ -1,0 +1,234 @@
+// The .bvh file format: round trips, the byte layout of docs/bvh-format.md, topology hashes, and
+// every kind of damage a file can have.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <regex>
+
+#include "epobvh/core/builtin_scenes.h"
+#include "epobvh/core/bvh_io.h"
+#include "epobvh/core/error.h"
+#include "epobvh/core/scene.h"
+#include "hand_tree.h"
+#include "test_support.h"
+
+namespace epobvh {
+namespace {
+
+using test::hand_scene;
+using test::hand_tree;
+
+const std::string kBuilder = "hand-made";
+constexpr std::size_t kNodesAt = 36 + 9;  // header + "hand-made"
+
+std::vector<char> slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void spit(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+BvhFile hand_file() { return {hand_tree(), fingerprint(hand_scene()), kBuilder}; }
+
+// The message of the InputError that reading `path` throws ("" when it reads fine).
+std::string read_error(const std::string& path) {
+  try {
+    read_bvh(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// FNV-1a 64 with the constants docs/bvh-format.md gives, written out independently.
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ std::uint8_t(p[i])) * 0x100000001b3ull;
+  return h;
+}
+
+template <typename T>
+T at(const std::vector<char>& bytes, std::size_t offset) {
+  T v;
+  std::memcpy(&v, bytes.data() + offset, sizeof v);
+  return v;
+}
+
+TEST(BvhIo, RoundTripKeepsEverything) {
+  test::TempDir dir;
+  const BvhFile f = hand_file();
+  write_bvh(dir.file("a.bvh"), f);
+  const BvhFile g = read_bvh(dir.file("a.bvh"));
+  EXPECT_EQ(g.bvh, f.bvh);
+  EXPECT_EQ(g.scene_fingerprint, f.scene_fingerprint);
+  EXPECT_EQ(g.builder, kBuilder);
+
+  const std::vector<Triangle> tris = make_builtin({"soup", 3000, 2});
+  const BvhFile big{test::index_tree(tris), fingerprint(tris), ""};
+  write_bvh(dir.file("b.bvh"), big);
+  const BvhFile h = read_bvh(dir.file("b.bvh"));
+  EXPECT_EQ(h.bvh, big.bvh);
+  EXPECT_EQ(h.bvh.nodes.size(), big.bvh.nodes.size());
+  EXPECT_EQ(topology_hash(h.bvh), topology_hash(big.bvh));
+}
+
+TEST(BvhIo, LayoutIsTheDocumentedOne) {
+  test::TempDir dir;
+  const BvhFile f = hand_file();
+  write_bvh(dir.file("a.bvh"), f);
+  const std::vector<char> b = slurp(dir.file("a.bvh"));
+  ASSERT_EQ(b.size(), kNodesAt + 5 * 32 + 3 * 4 + 8);
+  EXPECT_EQ(std::string(b.data(), 8), std::string("EPOBVH\r\n"));
+  EXPECT_EQ(at<std::uint32_t>(b, 8), 1u);
+  EXPECT_EQ(at<std::uint32_t>(b, 12), 3u);
+  EXPECT_EQ(at<std::uint64_t>(b, 16), f.scene_fingerprint);
+  EXPECT_EQ(at<std::uint32_t>(b, 24), 5u);
+  EXPECT_EQ(at<std::uint32_t>(b, 28), 3u);
+  EXPECT_EQ(at<std::uint32_t>(b, 32), 9u);
+  EXPECT_EQ(std::string(b.data() + 36, 9), kBuilder);
+  // Node 2: lo (2,0,0), hi (3,3,1), index 3, count 0.
+  const std::size_t n2 = kNodesAt + 2 * 32;
+  EXPECT_EQ(at<float>(b, n2), 2.0f);
+  EXPECT_EQ(at<float>(b, n2 + 16), 3.0f);
+  EXPECT_EQ(at<float>(b, n2 + 20), 1.0f);
+  EXPECT_EQ(at<std::uint32_t>(b, n2 + 24), 3u);
+  EXPECT_EQ(at<std::uint32_t>(b, n2 + 28), 0u);
+  EXPECT_EQ(at<std::uint32_t>(b, kNodesAt + 5 * 32 + 8), 2u);  // refs[2]
+  EXPECT_EQ(at<std::uint64_t>(b, b.size() - 8), fnv1a(b.data(), b.size() - 8));
+}
+
+TEST(BvhIo, TopologyHashSeesEveryChange) {
+  const Bvh a = hand_tree();
+  EXPECT_EQ(topology_hash(a), topology_hash(hand_tree()));
+  std::vector<Bvh> changed(5, a);
+  changed[0].nodes[3].bounds.hi.z = std::nextafter(1.0f, 2.0f);
+  std::swap(changed[1].refs[1], changed[1].refs[2]);
+  changed[2].triangle_count = 4;
+  changed[3].nodes[4].count = 2;
+  changed[3].refs.push_back(0);
+  std::swap(changed[4].nodes[3], changed[4].nodes[4]);  // the same leaves, the other order
+  for (std::size_t i = 0; i < changed.size(); ++i) {
+    EXPECT_NE(topology_hash(changed[i]), topology_hash(a)) << i;
+    EXPECT_FALSE(changed[i] == a) << i;
+  }
+}
+
+TEST(BvhIo, TruncationAtEveryOffsetIsReported) {
+  test::TempDir dir;
+  write_bvh(dir.file("a.bvh"), hand_file());
+  const std::vector<char> bytes = slurp(dir.file("a.bvh"));
+  const std::string path = dir.file("cut.bvh");
+  const std::regex offset("byte [0-9]+");
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    spit(path, {bytes.begin(), bytes.begin() + std::ptrdiff_t(k)});
+    const std::string msg = read_error(path);
+    ASSERT_NE(msg.find(path), std::string::npos) << k << ": " << msg;
+    ASSERT_TRUE(std::regex_search(msg, offset)) << k << ": " << msg;
+  }
+  // And a byte too many.
+  std::vector<char> longer = bytes;
+  longer.push_back(0);
+  spit(path, longer);
+  EXPECT_NE(read_error(path).find("byte 24"), std::string::npos) << read_error(path);
+}
+
+TEST(BvhIo, WrongMagicOrVersion) {
+  test::TempDir dir;
+  write_bvh(dir.file("a.bvh"), hand_file());
+  std::vector<char> bytes = slurp(dir.file("a.bvh"));
+  const std::string path = dir.file("bad.bvh");
+
+  std::vector<char> magic = bytes;
+  magic[6] = '\n';  // a text-mode transfer turning \r\n into \n\n
+  spit(path, magic);
+  EXPECT_NE(read_error(path).find("byte 0"), std::string::npos) << read_error(path);
+  EXPECT_NE(read_error(path).find("not an epobvh"), std::string::npos) << read_error(path);
+
+  std::vector<char> version = bytes;
+  version[8] = 2;
+  spit(path, version);
+  EXPECT_NE(read_error(path).find("byte 8"), std::string::npos) << read_error(path);
+  EXPECT_NE(read_error(path).find("version 2"), std::string::npos) << read_error(path);
+}
+
+TEST(BvhIo, EveryFlippedByteIsCaught) {
+  test::TempDir dir;
+  write_bvh(dir.file("a.bvh"), hand_file());
+  const std::vector<char> bytes = slurp(dir.file("a.bvh"));
+  const std::string path = dir.file("flip.bvh");
+  const std::string checksum_at = fmt::format("byte {}", bytes.size() - 8);
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    std::vector<char> b = bytes;
+    b[k] ^= 0x10;
+    spit(path, b);
+    const std::string msg = read_error(path);
+    ASSERT_NE(msg.find(path), std::string::npos) << k << ": " << msg;
+    // Magic, version and the counts are checked on their own; everything else by the checksum.
+    if (k < 12) continue;
+    const bool counts = k >= 24 && k < 36;
+    EXPECT_NE(msg.find(counts ? "byte 24" : "checksum mismatch"), std::string::npos)
+        << k << ": " << msg;
+    if (k >= 36) {
+      EXPECT_NE(msg.find(checksum_at), std::string::npos) << k << ": " << msg;
+    }
+  }
+}
+
+// A tree with a broken index, written with a valid checksum: read_bvh must reject it by
+// the byte offset of the offending node or reference.
+std::string error_for(Bvh bvh) {
+  test::TempDir dir;
+  const std::string path = dir.file("x.bvh");
+  write_bvh(path, {std::move(bvh), 0, kBuilder});
+  return read_error(path);
+}
+
+TEST(BvhIo, OutOfRangeIndicesAreReportedWithTheirOffset) {
+  Bvh child = hand_tree();
+  child.nodes[2].index = 4;  // children 4 and 5 of 5 nodes
+  std::string msg = error_for(child);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 2 points out of range", kNodesAt + 64)),
+            std::string::npos)
+      << msg;
+
+  Bvh backwards = hand_tree();
+  backwards.nodes[2].index = 1;  // a cycle through node 1 and 2
+  msg = error_for(backwards);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 2", kNodesAt + 64)), std::string::npos) << msg;
+
+  Bvh leaf = hand_tree();
+  leaf.nodes[4].count = 2;  // refs [2, 4) of 3
+  msg = error_for(leaf);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 4", kNodesAt + 128)), std::string::npos) << msg;
+
+  Bvh ref = hand_tree();
+  ref.refs[1] = 3;
+  msg = error_for(ref);
+  EXPECT_NE(
+      msg.find(fmt::format("byte {}: reference 1 names triangle 3 of 3", kNodesAt + 5 * 32 + 4)),
+      std::string::npos)
+      << msg;
+}
+
+TEST(BvhIo, MissingAndUnwritableFiles) {
+  test::TempDir dir;
+  const std::string missing = dir.file("none.bvh");
+  EXPECT_NE(read_error(missing).find(missing), std::string::npos);
+  const std::string bad = dir.file("no/such/dir/a.bvh");
+  try {
+    write_bvh(bad, hand_file());
+    ADD_FAILURE() << "wrote " << bad;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace epobvh

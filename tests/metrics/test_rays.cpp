@@ -1,0 +1,212 @@
+// Ray sets: the spec parser, determinism, the area-uniform origin sampler (chi-square), the cosine
+// direction distribution, the camera and the ray file.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+
+#include "epobvh/core/error.h"
+#include "epobvh/core/parallel.h"
+#include "epobvh/metrics/rays.h"
+#include "test_support.h"
+
+namespace epobvh {
+namespace {
+
+std::string error_of(auto&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RaySpec, ParsesTheIssueExample) {
+  const auto s = parse_ray_spec("diffuse:1000000,primary:1024x768,ao:1000000");
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].kind, RayKind::diffuse);
+  EXPECT_EQ(s[0].count, 1000000u);
+  EXPECT_EQ(s[1].kind, RayKind::primary);
+  EXPECT_EQ(s[1].width, 1024u);
+  EXPECT_EQ(s[1].height, 768u);
+  EXPECT_EQ(s[1].count, 1024u * 768u);
+  EXPECT_EQ(s[2].kind, RayKind::ao);
+}
+
+TEST(RaySpec, ErrorsNameTheBadPart) {
+  for (const char* bad : {"diffuse:0", "primary:10x", "primary:x5", "foo:3", "diffuse",
+                          "diffuse:12a", "ao:-4"}) {
+    const std::string spec = std::string("ao:5,") + bad;
+    const std::string msg = error_of([&] { parse_ray_spec(spec); });
+    EXPECT_NE(msg.find(std::string("'") + bad + "'"), std::string::npos) << msg;
+  }
+  EXPECT_NE(error_of([] { parse_ray_spec("ao:5,,diffuse:4"); }).find("empty"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_ray_spec("ao:5,ao:4"); }).find("repeats"), std::string::npos);
+}
+
+// Triangle 0 of area 1/2 in z = 0, triangle 1 of area 3/2 (ratio 1 : 3) in z = 10.
+std::vector<Triangle> two_triangles() {
+  return {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 10}, {3, 0, 10}, {0, 1, 10}}};
+}
+
+RaySet diffuse(const std::vector<Triangle>& t, std::uint64_t n, std::uint64_t seed = 1) {
+  RayOptions o;
+  o.seed = seed;
+  return generate_rays(t, RaySetSpec{RayKind::diffuse, n, 0, 0}, o);
+}
+
+TEST(DiffuseRays, OriginsAreAreaUniformChiSquare) {
+  const RaySet s = diffuse(two_triangles(), 40000);
+  // Cells: triangle 0, and triangle 1 cut into its four midpoint sub-triangles (3/8 each).
+  double count[5] = {};
+  for (const Ray& r : s.rays) {
+    if (r.org.z < 5) {
+      ++count[0];
+      continue;
+    }
+    const double x = r.org.x / 3.0, y = r.org.y;  // the unit right triangle's coordinates
+    const int cell = x > 0.5 ? 1 : (y > 0.5 ? 2 : (x + y < 0.5 ? 3 : 4));
+    ++count[cell];
+  }
+  const double expected[5] = {0.25, 0.1875, 0.1875, 0.1875, 0.1875};
+  double chi2 = 0;
+  for (int i = 0; i < 5; ++i) {
+    const double e = expected[i] * double(s.rays.size());
+    chi2 += (count[i] - e) * (count[i] - e) / e;
+  }
+  EXPECT_LT(chi2, 18.47);  // 4 degrees of freedom, p = 0.001
+}
+
+TEST(DiffuseRays, DirectionsAreCosineDistributedOnBothSides) {
+  const std::vector<Triangle> t = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}};
+  const RaySet s = diffuse(t, 40000, 3);
+  // For a cosine distribution cos^2(theta) is uniform on [0, 1]: 10 equal bins.
+  double bins[10] = {}, up = 0;
+  const double diag = std::sqrt(2.0), offset = 1e-5 * diag;
+  for (const Ray& r : s.rays) {
+    EXPECT_NEAR(length(Vec3d(r.dir)), 1.0, 1e-6);
+    const double c = r.dir.z;
+    ++bins[std::min(9, int(c * c * 10))];
+    up += c > 0;
+    // Lifted off the surface on the side the ray leaves from.
+    EXPECT_NEAR(r.org.z, c > 0 ? offset : -offset, 1e-9);
+    EXPECT_EQ(r.tmax, std::numeric_limits<float>::infinity());
+  }
+  const double e = double(s.rays.size()) / 10;
+  double chi2 = 0;
+  for (double b : bins) chi2 += (b - e) * (b - e) / e;
+  EXPECT_LT(chi2, 27.88);  // 9 degrees of freedom, p = 0.001
+  EXPECT_NEAR(up / double(s.rays.size()), 0.5, 0.01);
+}
+
+TEST(DiffuseRays, ZeroAreaTrianglesAreNeverOrigins) {
+  std::vector<Triangle> t = {{{0, 0, 5}, {1, 1, 5}, {2, 2, 5}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+                             {{3, 3, 3}, {3, 3, 3}, {4, 4, 4}}};
+  for (const Ray& r : diffuse(t, 5000).rays) EXPECT_LT(std::fabs(r.org.z), 1e-3);
+}
+
+TEST(AoRays, HaveTheMaximumDistance) {
+  RayOptions o;
+  o.ao_distance = 0.25;
+  const RaySet s = generate_rays(two_triangles(), RaySetSpec{RayKind::ao, 100, 0, 0}, o);
+  const double diag = std::sqrt(3.0 * 3.0 + 1.0 + 100.0);
+  for (const Ray& r : s.rays) EXPECT_NEAR(r.tmax, 0.25 * diag, 1e-5);
+}
+
+TEST(RaySets, DeterministicForSeedAndThreads) {
+  const std::vector<Triangle> t = two_triangles();
+  const auto bytes = [](const RaySet& s) {
+    return std::vector<char>(reinterpret_cast<const char*>(s.rays.data()),
+                             reinterpret_cast<const char*>(s.rays.data() + s.rays.size()));
+  };
+  std::vector<char> one, two;
+  {
+    ThreadLimit l(1);
+    one = bytes(diffuse(t, 20000, 5));
+  }
+  {
+    ThreadLimit l(2);
+    two = bytes(diffuse(t, 20000, 5));
+  }
+  EXPECT_EQ(one, two);
+  EXPECT_NE(one, bytes(diffuse(t, 20000, 6)));
+}
+
+TEST(PrimaryRays, PassThroughPixelCentres) {
+  RayOptions o;
+  o.has_camera = true;
+  o.camera = {{0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 90};
+  const RaySet s = generate_rays(two_triangles(), RaySetSpec{RayKind::primary, 15, 5, 3}, o);
+  ASSERT_EQ(s.rays.size(), 15u);
+  // The centre pixel looks at the target; the top-centre pixel centre sits at 1/3 of the
+  // half-height tan(45 deg) = 1 above it (row 0 is the top); x grows to the right.
+  EXPECT_NEAR(s.rays[7].dir.z, -1.0, 1e-6);
+  EXPECT_NEAR(s.rays[2].dir.y / -s.rays[2].dir.z, 2.0 / 3.0, 1e-6);
+  EXPECT_NEAR(s.rays[2].dir.x, 0.0, 1e-6);
+  // The aspect ratio 5/3 widens the horizontal field: pixel 4 of row 1 sits at 4/5 * 5/3.
+  EXPECT_NEAR(s.rays[9].dir.x / -s.rays[9].dir.z, 4.0 / 5.0 * 5.0 / 3.0, 1e-6);
+  for (const Ray& r : s.rays) EXPECT_EQ(r.org, Vec3f(0, 0, 10));
+}
+
+TEST(Camera, ParsesEntriesAndNamesErrors) {
+  const Camera c = parse_camera("eye=1,2,3 target=0,0,0;fov=45", "--camera", Camera{});
+  EXPECT_EQ(c.eye, Vec3f(1, 2, 3));
+  EXPECT_EQ(c.fov_y, 45.0f);
+  EXPECT_EQ(c.up, Vec3f(0, 1, 0));
+  EXPECT_NE(error_of([] { parse_camera("eye=1,2", "--camera", Camera{}); }).find("--camera"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_camera("# view\neye=1,2,3\nzoom=2\n", "cam.txt", Camera{}); })
+                .find("cam.txt:3"),
+            std::string::npos);
+  EXPECT_THROW(parse_camera("eye=0,0,0 target=0,0,0", "x", Camera{}), InputError);
+  EXPECT_THROW(parse_camera("up=0,0,-1", "x", Camera{}), InputError);  // parallel to the view
+}
+
+TEST(Camera, DefaultFramesTheBounds) {
+  const Boxf b({-1, -1, -1}, {1, 1, 1});
+  const Camera c = default_camera(b);
+  EXPECT_EQ(c.target, Vec3f(0, 0, 0));
+  // The bounding sphere (radius sqrt 3) fills the 60 degree field: distance 2 sqrt 3.
+  EXPECT_NEAR(length(Vec3d(c.eye)), 2.0 * std::sqrt(3.0), 1e-5);
+  EXPECT_FALSE(b.contains(c.eye));
+}
+
+TEST(RayFile, RoundTripsAndRejectsDamage) {
+  test::TempDir dir;
+  RayFile f;
+  f.scene_fingerprint = 0x1234;
+  f.sets.push_back(diffuse(two_triangles(), 100));
+  RayOptions o;
+  f.sets.push_back(generate_rays(two_triangles(), RaySetSpec{RayKind::primary, 12, 4, 3}, o));
+  const std::string path = dir.file("rays.bin");
+  write_rays(path, f);
+  const RayFile g = read_rays(path);
+  EXPECT_EQ(g.scene_fingerprint, 0x1234u);
+  ASSERT_EQ(g.sets.size(), 2u);
+  EXPECT_EQ(g.sets[1].width, 4u);
+  EXPECT_EQ(g.sets[1].kind, RayKind::primary);
+  ASSERT_EQ(g.sets[0].rays.size(), 100u);
+  EXPECT_EQ(std::memcmp(g.sets[0].rays.data(), f.sets[0].rays.data(), 100 * sizeof(Ray)), 0);
+
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const auto rewrite = [&](const std::string& b) {
+    std::ofstream(dir.file("bad.bin"), std::ios::binary) << b;
+    return error_of([&] { read_rays(dir.file("bad.bin")); });
+  };
+  EXPECT_NE(rewrite(bytes.substr(0, bytes.size() - 5)).find("truncated at byte"),
+            std::string::npos);
+  EXPECT_NE(rewrite("XX" + bytes.substr(2)).find("bad magic"), std::string::npos);
+  // A NaN in the direction of ray 3 of the first set: header 24 + set header 32 + 3 * 32.
+  std::string nan = bytes;
+  const float q = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan.data() + 24 + 32 + 3 * 32 + 16, &q, 4);
+  EXPECT_NE(rewrite(nan).find("byte 152"), std::string::npos) << rewrite(nan);
+}
+
+}  // namespace
+}  // namespace epobvh

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -32,17 +33,31 @@ const std::map<std::string, std::pair<double, double>> kReference = {
     {"conference", {8.864, 3.400}},
     {"sponza_dabrovic", {9.454, 2.480}}};
 
-// Best of `repeat` runs of the EPO of `bvh` under a thread limit, and the value.
-std::pair<double, double> time_epo(const Bvh& bvh, const Scene& scene, int threads, int repeat) {
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+struct Timing {
+  double wall = 1e300, cpu = 1e300;  // best of the runs; cpu: all threads of the process
+  double epo = 0;
+};
+
+// The EPO of `bvh` under a thread limit, best of `repeat` runs. The CPU time matters on a shared
+// machine, where other processes stretch the wall time.
+Timing time_epo(const Bvh& bvh, const Scene& scene, int threads, int repeat) {
   ThreadLimit limit(threads);
-  double best = 1e300, value = 0;
+  Timing t;
   for (int i = 0; i < repeat; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    value = epo(bvh, scene.triangles).epo;
-    best = std::min(best,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    t.epo = epo(bvh, scene.triangles).epo;
+    t.cpu = std::min(t.cpu, cpu_seconds() - c0);
+    t.wall = std::min(t.wall,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
   }
-  return {best, value};
+  return t;
 }
 
 std::string reference(const std::string& name, bool high) {
@@ -57,17 +72,18 @@ void run(const std::string& dir, const std::string& name, bool high, int repeat)
   const Scene scene = load_scene(dir + "/" + name + ".ply.gz", load);
   BuildOptions options;
   const Bvh medium = build(scene.triangles, "embree-medium", options);
-  const auto [t1, epo1] = time_epo(medium, scene, 1, repeat);
-  const auto [t2, epo2] = time_epo(medium, scene, 2, repeat);
-  if (std::memcmp(&epo1, &epo2, sizeof(double)) != 0)
+  const Timing one = time_epo(medium, scene, 1, repeat);
+  const Timing two = time_epo(medium, scene, 2, repeat);
+  if (std::memcmp(&one.epo, &two.epo, sizeof(double)) != 0)
     fmt::print(stderr, "bench_epo: {}: EPO differs between 1 and 2 threads\n", name);
-  fmt::print("| {} | {} | {} | {:.4f} | {:.3f} | {} | {:.3f} | {:.3f} | {:.2f} |", name,
-             scene.triangles.size(), medium.nodes.size(), sah(medium, options.cost), epo2,
-             reference(name, false), t1, t2, t1 / t2);
+  fmt::print("| {} | {} | {} | {:.4f} | {:.3f} | {} | {:.3f} ({:.3f}) | {:.3f} ({:.3f}) | {:.2f} |",
+             name, scene.triangles.size(), medium.nodes.size(), sah(medium, options.cost), two.epo,
+             reference(name, false), one.wall, one.cpu, two.wall, two.cpu, one.wall / two.wall);
   if (high) {
     const Bvh tree = build(scene.triangles, "embree-high", options);
-    const auto [th, epoh] = time_epo(tree, scene, 2, 1);
-    fmt::print(" {} | {:.3f} | {} | {:.3f} |", tree.refs.size(), epoh, reference(name, true), th);
+    const Timing h = time_epo(tree, scene, 2, 1);
+    fmt::print(" {} | {:.3f} | {} | {:.3f} |", tree.refs.size(), h.epo, reference(name, true),
+               h.wall);
   }
   fmt::print("\n");
   std::fflush(stdout);
@@ -95,8 +111,8 @@ int main(int argc, char** argv) {
   if (scenes.empty())
     scenes = {"bunny", "sibenik", "conference", "sponza_dabrovic", "sanmiguel_partial"};
   fmt::print(
-      "| scene | triangles | nodes | SAH | EPO | reference EPO | 1 thread (s) | "
-      "2 threads (s) | speed-up |{}\n",
+      "| scene | triangles | nodes | SAH | EPO | reference EPO | 1 thread: wall (CPU) s | "
+      "2 threads: wall (CPU) s | speed-up |{}\n",
       high ? " HIGH refs | HIGH EPO | reference | HIGH 2 threads (s) |" : "");
   fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|{}\n",
              high ? "---:|---:|---:|---:|" : "");

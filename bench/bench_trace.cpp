@@ -7,14 +7,14 @@
 // Without scenes: builtin:room and the shared scenes ($EPOBVH_SCENES or ../shared/scenes) except
 // sanmiguel_partial (pass it by path).
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "epobvh/builder/build.h"
 #include "epobvh/core/parallel.h"
@@ -37,10 +37,14 @@ Args parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
-    if (s == "--threads" && i + 1 < argc) a.threads = std::stoi(argv[++i]);
-    else if (s == "--rays" && i + 1 < argc) a.rays = std::stoull(argv[++i]);
-    else if (s == "--repeat" && i + 1 < argc) a.repeat = std::stoi(argv[++i]);
-    else a.scenes.push_back(s);
+    if (s == "--threads" && i + 1 < argc)
+      a.threads = std::stoi(argv[++i]);
+    else if (s == "--rays" && i + 1 < argc)
+      a.rays = std::stoull(argv[++i]);
+    else if (s == "--repeat" && i + 1 < argc)
+      a.repeat = std::stoi(argv[++i]);
+    else
+      a.scenes.push_back(s);
   }
   if (a.scenes.empty()) {
     a.scenes.push_back("builtin:room");
@@ -86,13 +90,14 @@ void bench_scene(const std::string& spec, const Args& a) {
     TraceCounts ours;
     EmbreeReference::Result ref;
     const double t_ours = best_seconds(a.repeat, [&] { return (ours = trace(tree, set)).seconds; });
-    const double t_embree = best_seconds(a.repeat, [&] { return (ref = embree.trace(set)).seconds; });
+    const double t_embree =
+        best_seconds(a.repeat, [&] { return (ref = embree.trace(set)).seconds; });
     const RayTypeStats s = ray_stats(set, ours, bo.cost);
     const double n = double(set.rays.size()) * 1e-6;
     std::printf("| %s | %zu | %s | %.2f | %.2f | %.3f | %.2f | %.2f | %.3f | %.6f |\n",
                 name.c_str(), tris.size(), to_string(set.kind), n / t_ours, n / t_embree,
                 t_embree / t_ours, sah(bvh, bo.cost), s.mean_cost, s.lcv,
-                agreement(set, ours.t, ref.t));
+                agreement(set, ours, ref));
     std::fflush(stdout);
   }
 }
@@ -101,10 +106,12 @@ void bench_scene(const std::string& spec, const Args& a) {
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
-  std::printf("threads %d, %llu rays per type, best of %d; tree: embree-medium (c_t 1.2, c_i 1, "
-              "max leaf 4); zero-area triangles kept\n\n",
-              ThreadLimit(a.threads).threads(), static_cast<unsigned long long>(a.rays), a.repeat);
-  std::printf("| scene | triangles | rays | ours Mrays/s | Embree Mrays/s | ours / Embree | SAH | "
-              "measured cost | LCV | agreement |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "threads %d, %llu rays per type, best of %d; tree: embree-medium (c_t 1.2, c_i 1, "
+      "max leaf 4); zero-area triangles kept\n\n",
+      ThreadLimit(a.threads).threads(), static_cast<unsigned long long>(a.rays), a.repeat);
+  std::printf(
+      "| scene | triangles | rays | ours Mrays/s | Embree Mrays/s | ours / Embree | SAH | "
+      "measured cost | LCV | agreement |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& s : a.scenes) bench_scene(s, a);
 }

@@ -3,48 +3,99 @@
 #include "commands.h"
 #include "common.h"
 #include "epobvh/core/parallel.h"
+#include "epobvh/metrics/predictor.h"
 #include "json.h"
+#include "rays_options.h"
+#include "trace_print.h"
 
 namespace epobvh::cli {
 
+namespace {
+
+void print_report(const Scene& scene, const Tree& tree, const MetricsReport& r,
+                  const CostConstants& cost) {
+  const TreeStats& st = r.stats;
+  fmt::print("scene        {} ({} triangles)\n", scene.name, scene.triangles.size());
+  fmt::print("tree         {}\n", tree.description);
+  fmt::print("nodes        {} ({} inner, {} leaves), {} references, max depth {}\n", st.nodes,
+             st.inner, st.leaves, st.refs, st.max_depth);
+  if (tree.build_seconds > 0) fmt::print("build time   {:.3f} s\n", tree.build_seconds);
+  fmt::print("SAH          {:.4f}  (c_t {}, c_i {})\n", st.sah, cost.c_t, cost.c_i);
+  fmt::print("EPO          {:.4f}  (inner nodes {:.4f}, leaves {:.4f}; {:.2f} s)\n", r.epo.epo,
+             r.epo.inner, r.epo.leaves, r.epo_seconds);
+  fmt::print("predictor    p({}) = (1 - alpha) SAH + alpha EPO = {:.4f}\n", r.alpha, r.predictor);
+  if (r.epo.worst.empty()) return;
+  fmt::print("worst nodes  (node, depth, kind, C_n, overlapped area, share of EPO)\n");
+  for (const EpoNode& n : r.epo.worst)
+    fmt::print("  {:>9} {:>4} {:5} {:8.3f} {:12.6g} {:8.4f}\n", n.node, n.depth,
+               n.leaf ? "leaf" : "inner", n.c_n, n.area, n.contribution);
+}
+
+}  // namespace
+
 void add_metrics_command(CLI::App& app) {
   struct Args {
-    std::string spec, builder, bvh, json;
+    std::string spec, builder, bvh, json, breakdown;
+    std::optional<double> alpha;
+    std::size_t worst = 10;
     BuildOptions build;
     LoadOptions load;
+    RayArgs rays;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "metrics", "measure a tree: SAH, counts and depth (build it now or read it with --bvh)");
+      "metrics", "measure a tree: SAH, exact EPO, the predictor, counts and (with --rays) the "
+                 "measured traversal cost; build it now or read it with --bvh");
   cmd->add_option("SCENE", args->spec, "a scene file or builtin:KIND?tris=N&seed=S")->required();
   add_builder_option(*cmd, args->builder);
   cmd->add_option("--bvh", args->bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
   cmd->add_option("--json", args->json, "also write the report as JSON (keys: docs/cli.md)");
-  add_build_options(*cmd, args->build);
+  cmd->add_option("--epo-breakdown", args->breakdown,
+                  "write every node's EPO contribution to this CSV file");
+  cmd->add_option("--worst", args->worst, "how many of the worst EPO nodes to list")
+      ->capture_default_str();
+  add_build_options(*cmd, args->build, &args->alpha);
   add_load_options(*cmd, args->load);
+  add_ray_options(*cmd, args->rays);
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);
+    if (args->alpha) args->build.alpha = *args->alpha;
     const Scene scene = load(args->spec, args->load);
-    const SceneSummary summary = summarize(scene);
     const Tree tree = get_tree(scene, args->builder, args->bvh, args->build);
-    const TreeStats st = tree_stats(tree.bvh, args->build.cost);
+    MetricsOptions mo;
+    mo.cost = args->build.cost;
+    mo.alpha = args->alpha.value_or(default_alpha);
+    mo.worst = args->worst;
+    const MetricsReport r = staged("measuring SAH and exact EPO", [&] {
+      return metrics_report(tree.bvh, scene.triangles, mo);
+    });
+    print_report(scene, tree, r, mo.cost);
+    if (!args->breakdown.empty()) write_epo_breakdown(args->breakdown, tree.bvh, r.epo);
 
-    fmt::print("scene        {} ({} triangles)\n", scene.name, summary.triangles);
-    fmt::print("tree         {}\n", tree.description);
-    fmt::print("nodes        {} ({} inner, {} leaves), {} references, max depth {}\n", st.nodes,
-               st.inner, st.leaves, st.refs, st.max_depth);
-    fmt::print("SAH          {:.4f}  (c_t {}, c_i {})\n", st.sah, args->build.cost.c_t,
-               args->build.cost.c_i);
-    if (tree.build_seconds > 0) fmt::print("build time   {:.3f} s\n", tree.build_seconds);
-
+    std::vector<RayTypeStats> measured;
+    if (wants_rays(args->rays)) {
+      const auto sets = ray_sets(scene, args->rays, args->build.seed);
+      TraceOptions to{mo.cost, args->build.threads, !args->rays.no_embree};
+      measured = staged("tracing", [&] {
+        return measure_traversal(tree.bvh, scene.triangles, sets, to).sets;
+      });
+      print_ray_stats(measured);
+    }
     if (args->json.empty()) return;
-    write_json(args->json, {{"scene", to_json(scene, summary)},
+    nlohmann::json metrics = to_json(r.stats);
+    metrics["epo"] = to_json(r.epo);
+    metrics["alpha"] = r.alpha;
+    metrics["predictor"] = r.predictor;
+    metrics["sah_seconds"] = r.sah_seconds;
+    metrics["epo_seconds"] = r.epo_seconds;
+    write_json(args->json, {{"scene", to_json(scene, summarize(scene))},
                             {"tree", {{"description", tree.description},
                                       {"builder", args->builder},
                                       {"bvh_file", args->bvh},
                                       {"options", to_json(args->build)},
                                       {"build_seconds", tree.build_seconds}}},
-                            {"metrics", to_json(st)}});
+                            {"metrics", metrics},
+                            {"rays", to_json(measured)}});
   });
 }
 

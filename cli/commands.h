@@ -10,5 +10,6 @@ void add_build_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_metrics_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_trace_command(CLI::App& app);
 
 }  // namespace epobvh::cli

@@ -10,14 +10,19 @@
 
 namespace epobvh::cli {
 
-void add_build_options(CLI::App& cmd, BuildOptions& o) {
+void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* alpha) {
   cmd.add_option("--max-leaf", o.max_leaf, "largest leaf (references)")->capture_default_str();
   cmd.add_option("--min-leaf", o.min_leaf, "nodes this small become leaves")->capture_default_str();
   cmd.add_option("--bins", o.bins, "bins per axis of the binned builders")->capture_default_str();
   cmd.add_option("--ct", o.cost.c_t, "c_t: cost of an inner-node visit")->capture_default_str();
   cmd.add_option("--ci", o.cost.c_i, "c_i: cost of a triangle test")->capture_default_str();
-  cmd.add_option("--alpha", o.alpha, "EPO weight of the split cost and of the predictor")
-      ->capture_default_str();
+  if (alpha)
+    cmd.add_option("--alpha", *alpha,
+                   "EPO weight of the epo builder's split cost and of the predictor (default: "
+                   "each its own, docs/cli.md)");
+  else
+    cmd.add_option("--alpha", o.alpha, "EPO weight of the epo builder's split cost")
+        ->capture_default_str();
   cmd.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
   cmd.add_option("--seed", o.seed, "seed of everything random")->capture_default_str();
 }

@@ -14,8 +14,10 @@
 
 namespace epobvh::cli {
 
-// --max-leaf --min-leaf --bins --ct --ci --alpha --threads --seed
-void add_build_options(CLI::App& cmd, BuildOptions& o);
+// --max-leaf --min-leaf --bins --ct --ci --alpha --threads --seed. Where the command also
+// reports the predictor, --alpha goes to `alpha` instead: it then sets the builder's alpha and the
+// predictor's when given, and leaves each its own default otherwise (docs/cli.md).
+void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* alpha = nullptr);
 // --builder NAME, checked against the registry (an unknown name lists the valid ones).
 CLI::Option* add_builder_option(CLI::App& cmd, std::string& name);
 // --keep-degenerate

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "epobvh/core/error.h"
@@ -39,6 +40,56 @@ nlohmann::json to_json(const TreeStats& st) {
           {"max_depth", st.max_depth},
           {"mean_leaf_depth", st.mean_leaf_depth},
           {"leaf_sizes", st.leaf_sizes}};
+}
+
+nlohmann::json to_json(const EpoResult& e) {
+  nlohmann::json depth = nlohmann::json::array();
+  for (const EpoDepth& d : e.by_depth) depth.push_back({{"inner", d.inner}, {"leaves", d.leaves}});
+  nlohmann::json worst = nlohmann::json::array();
+  for (const EpoNode& n : e.worst) {
+    nlohmann::json tris = nlohmann::json::array();
+    for (const EpoOverlap& o : n.triangles) tris.push_back({{"triangle", o.triangle}, {"area", o.area}});
+    worst.push_back({{"node", n.node},
+                     {"depth", n.depth},
+                     {"leaf", n.leaf},
+                     {"bounds", {{"lo", to_json(n.bounds.lo)}, {"hi", to_json(n.bounds.hi)}}},
+                     {"c_n", n.c_n},
+                     {"area", n.area},
+                     {"contribution", n.contribution},
+                     {"overlapping", n.overlapping},
+                     {"triangles", tris}});
+  }
+  return {{"epo", e.epo},       {"inner", e.inner},     {"leaves", e.leaves},
+          {"surface_area", e.surface_area}, {"by_depth", depth}, {"worst", worst}};
+}
+
+nlohmann::json to_json(const RayTypeStats& s) {
+  // NaN (not checked) is written as null.
+  auto num = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
+  return {{"kind", to_string(s.kind)},
+          {"rays", s.rays},
+          {"hits", s.hits},
+          {"m_mean", s.mean_cost},
+          {"m_stddev", s.stddev_cost},
+          {"m_p50", s.p50_cost},
+          {"m_p90", s.p90_cost},
+          {"m_p99", s.p99_cost},
+          {"inner_per_ray", s.mean_inner},
+          {"leaves_per_ray", s.mean_leaves},
+          {"tris_per_ray", s.mean_tris},
+          {"lcv", s.lcv},
+          {"embree_agreement", num(s.embree_agreement)},
+          {"embree_agreement_strict", num(s.embree_agreement_strict)},
+          {"trace_seconds", s.trace_seconds},
+          {"mrays_per_second", s.mrays_per_second},
+          {"embree_seconds", s.embree_seconds},
+          {"embree_mrays_per_second", s.embree_mrays_per_second}};
+}
+
+nlohmann::json to_json(const std::vector<RayTypeStats>& sets) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const RayTypeStats& s : sets) j.push_back(to_json(s));
+  return j;
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {

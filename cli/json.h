@@ -5,6 +5,8 @@
 
 #include "epobvh/builder/options.h"
 #include "epobvh/core/scene.h"
+#include "epobvh/metrics/predictor.h"
+#include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/sah.h"
 
 namespace epobvh::cli {
@@ -12,6 +14,9 @@ namespace epobvh::cli {
 nlohmann::json to_json(const Scene& scene, const SceneSummary& summary);
 nlohmann::json to_json(const BuildOptions& o);
 nlohmann::json to_json(const TreeStats& st);
+nlohmann::json to_json(const EpoResult& epo);
+nlohmann::json to_json(const RayTypeStats& st);
+nlohmann::json to_json(const std::vector<RayTypeStats>& sets);
 
 // Writes `j` to `path` (pretty-printed); throws InputError when the file cannot be written.
 void write_json(const std::string& path, const nlohmann::json& j);

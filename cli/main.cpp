@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   epobvh::cli::add_build_command(app);
   epobvh::cli::add_info_command(app);
   epobvh::cli::add_metrics_command(app);
+  epobvh::cli::add_trace_command(app);
   epobvh::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "epobvh/builder/embree_builder.h"
+#include "epobvh/builder/epo_builder.h"
 #include "epobvh/builder/sah_builders.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
@@ -34,6 +35,8 @@ const std::vector<Entry>& registry() {
       {{"embree-medium", "Embree rtcBuildBVH MEDIUM: binned SAH"}, embree<EmbreeQuality::medium>},
       {{"embree-high", "Embree rtcBuildBVH HIGH: SAH with spatial splits"},
        embree<EmbreeQuality::high>},
+      {{"epo", "binned SAH+EPO split cost, optional EPO-aware spatial and pre-splits (ours)"},
+       build_epo},
   };
   return r;
 }
@@ -66,6 +69,12 @@ void check(const BuildOptions& o) {
   if (!(o.cost.c_t > 0) || !std::isfinite(o.cost.c_t)) bad("--ct", o.cost.c_t, "must be > 0");
   if (!(o.cost.c_i > 0) || !std::isfinite(o.cost.c_i)) bad("--ci", o.cost.c_i, "must be > 0");
   if (!(o.alpha >= 0 && o.alpha <= 1)) bad("--alpha", o.alpha, "must be in [0, 1]");
+  if (!(o.spatial_budget >= 0 && o.spatial_budget <= 4))
+    bad("--spatial-budget", o.spatial_budget, "must be in [0, 4]");
+  if (!(o.spatial_overlap_threshold >= 0 && o.spatial_overlap_threshold <= 1))
+    bad("--spatial-overlap", o.spatial_overlap_threshold, "must be in [0, 1]");
+  if (!(o.presplit_budget >= 0 && o.presplit_budget <= 4))
+    bad("--presplit", o.presplit_budget, "must be in [0, 4]");
   if (o.threads < 0) bad("--threads", o.threads, "must be >= 0 (0: all cores)");
 }
 

@@ -1,6 +1,7 @@
 #include "epobvh/core/clip.h"
 
 #include <cmath>
+#include <utility>
 
 namespace epobvh {
 
@@ -39,7 +40,7 @@ void clip_half(const Polygon& p, int axis, double pos, double sign, Polygon& out
   };
   for (int i = 0; i < p.n; ++i) {
     const Vec3d& a = p.v[i];
-    const Vec3d& b = p.v[(i + 1) % p.n];
+    const Vec3d& b = p.v[i + 1 == p.n ? 0 : i + 1];
     const double da = sign * (a[axis] - pos);
     const double db = sign * (b[axis] - pos);
     if (da >= 0) push(a);
@@ -58,17 +59,38 @@ Polygon clip_half(const Polygon& p, int axis, double pos, double sign) {
   return out;
 }
 
+namespace {
+
+bool all_inside(const Polygon& p, int axis, double pos, double sign) {
+  for (int i = 0; i < p.n; ++i)
+    if (sign * (p.v[i][axis] - pos) < 0) return false;
+  return true;
+}
+
+}  // namespace
+
+// The hot path of exact EPO and of Embree's splitPrimitive: most planes of a node box cut nothing,
+// so they are skipped without a copy, and two buffers take turns instead of returning by value.
 Polygon clip(const Polygon& p, const Boxd& b) {
-  Polygon q = p;
-  for (int axis = 0; axis < 3 && q.n > 0; ++axis) {
-    q = clip_half(q, axis, b.lo[axis], +1.0);
-    if (q.n > 0) q = clip_half(q, axis, b.hi[axis], -1.0);
+  Polygon buf[2];
+  buf[0] = p;
+  int cur = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const auto& [pos, sign] : {std::pair{b.lo[axis], 1.0}, std::pair{b.hi[axis], -1.0}}) {
+      if (all_inside(buf[cur], axis, pos, sign)) continue;
+      clip_half(buf[cur], axis, pos, sign, buf[1 - cur]);
+      cur = 1 - cur;
+      if (buf[cur].n == 0) return buf[cur];
+    }
   }
-  return q;
+  return buf[cur];
 }
 
 PolygonSplit split(const Polygon& p, int axis, double pos) {
-  return {clip_half(p, axis, pos, -1.0), clip_half(p, axis, pos, +1.0)};
+  PolygonSplit s;
+  clip_half(p, axis, pos, -1.0, s.left);
+  clip_half(p, axis, pos, +1.0, s.right);
+  return s;
 }
 
 namespace {

@@ -25,7 +25,8 @@ struct PlyTriangle {
   std::uint32_t record;  // of its face or strip, for the degenerate warnings
 };
 
-// Triangles that one element produced, so that warnings can name the element.
+// Triangles that one element produced before the vertices were read, so that warnings can name
+// the element.
 struct TriangleRun {
   const PlyElement* element;
   std::size_t begin, end;
@@ -39,40 +40,60 @@ struct ElementPlan {
   int indices = -1;           // face, strips: the index list
 };
 
+// Triangles go straight to the collector when the vertices came first (the usual layout);
+// otherwise they wait as index triples until the vertices have been read, in file order.
 class PlyReader {
  public:
-  PlyReader(const SourceFile& src, const PlyHeader& header) : src_(src), header_(header) { plan(); }
+  PlyReader(const SourceFile& src, const PlyHeader& header, TriangleCollector& out)
+      : src_(src), header_(header), out_(out) {
+    plan();
+  }
 
   template <typename Values>
   void read(Values& in) {
     for (const PlyElement& e : header_.elements) {
       const ElementPlan& p = plans_[&e - header_.elements.data()];
       in.context.element = &e;
-      const std::size_t first = triangles_.size();
+      const std::size_t first = deferred_.size();
       const std::size_t bounded = std::min<std::size_t>(e.count, max_records());
+      direct_ = vertices_read_ && runs_.empty();
       if (p.role == Role::vertex) positions_.reserve(bounded);
-      if (p.role == Role::face) triangles_.reserve(triangles_.size() + bounded);
+      if (p.role == Role::face && direct_) out_.reserve(out_.size() + bounded);
+      if (p.role == Role::face && !direct_) deferred_.reserve(deferred_.size() + bounded);
       for (std::uint64_t r = 0; r < e.count; ++r) {
         in.context.record = r;
         record(in, e, p);
       }
-      if (p.role == Role::face || p.role == Role::strips)
-        runs_.push_back({&e, first, triangles_.size()});
+      if (p.role == Role::vertex) vertices_read_ = true;
+      if ((p.role == Role::face || p.role == Role::strips) && !direct_)
+        runs_.push_back({&e, first, deferred_.size()});
     }
   }
 
-  void emit(TriangleCollector& out) const {
-    out.reserve(triangles_.size());
-    for (const TriangleRun& run : runs_) {
+  void emit_deferred() const {
+    for (const TriangleRun& run : runs_)
       for (std::size_t i = run.begin; i < run.end; ++i) {
-        const PlyTriangle& t = triangles_[i];
-        out.add(Triangle{positions_[t.v[0]], positions_[t.v[1]], positions_[t.v[2]]},
-                [&] { return fmt::format("{} {} (0-based)", run.element->name, t.record); });
+        const PlyTriangle& t = deferred_[i];
+        emit(t.v[0], t.v[1], t.v[2], *run.element, t.record);
       }
-    }
   }
 
  private:
+  void emit(std::uint32_t a, std::uint32_t b, std::uint32_t c, const PlyElement& e,
+            std::uint32_t record) const {
+    out_.add(Triangle{positions_[a], positions_[b], positions_[c]},
+             [&] { return fmt::format("{} {} (0-based)", e.name, record); });
+  }
+
+  void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, const PlyElement& e,
+                std::uint32_t record) {
+    if (direct_) {
+      emit(a, b, c, e, record);
+    } else {
+      deferred_.push_back({{a, b, c}, record});
+    }
+  }
+
   // A bound on any element's record count that a file of this size can hold (records of a useful
   // element take at least one byte), so that a lying header cannot make us reserve terabytes.
   std::size_t max_records() const { return src_.bytes.size(); }
@@ -145,7 +166,7 @@ class PlyReader {
       if (int(i) != p.indices) {
         in.skip(prop.type, std::uint64_t(n));
       } else {
-        list(in, prop.type, std::uint64_t(n), p.role, uint32_t(in.context.record));
+        list(in, prop.type, std::uint64_t(n), e, p.role, uint32_t(in.context.record));
       }
     }
     if (p.role == Role::vertex) positions_.push_back(pos);
@@ -166,14 +187,15 @@ class PlyReader {
   }
 
   template <typename Values>
-  void list(Values& in, PlyType type, std::uint64_t n, Role role, std::uint32_t record) {
+  void list(Values& in, PlyType type, std::uint64_t n, const PlyElement& e, Role role,
+            std::uint32_t record) {
     if (role == Role::face && n < 3)
       in.fail_last(fmt::format("a face needs at least 3 vertices, this one has {}", n));
     corners_.clear();
     for (std::uint64_t k = 0; k < n; ++k) {
       const std::int64_t v = in.integer(type);
       if (role == Role::strips && is_restart(v, type)) {
-        strip(record);
+        strip(e, record);
         corners_.clear();
         continue;
       }
@@ -183,20 +205,20 @@ class PlyReader {
       corners_.push_back(std::uint32_t(v));
     }
     if (role == Role::strips) {
-      strip(record);
+      strip(e, record);
     } else {
       // Polygons are fan-triangulated around their first corner.
       for (std::size_t k = 1; k + 1 < corners_.size(); ++k)
-        triangles_.push_back({{corners_[0], corners_[k], corners_[k + 1]}, record});
+        triangle(corners_[0], corners_[k], corners_[k + 1], e, record);
     }
   }
 
   // Every other triangle of a strip is flipped so that all keep the strip's winding.
-  void strip(std::uint32_t record) {
+  void strip(const PlyElement& e, std::uint32_t record) {
     for (std::size_t k = 2; k < corners_.size(); ++k) {
       const bool odd = (k - 2) % 2 == 1;
       const std::uint32_t a = corners_[odd ? k - 1 : k - 2], b = corners_[odd ? k - 2 : k - 1];
-      triangles_.push_back({{a, b, corners_[k]}, record});
+      triangle(a, b, corners_[k], e, record);
     }
   }
 
@@ -205,7 +227,9 @@ class PlyReader {
   std::vector<ElementPlan> plans_;
   std::uint64_t vertex_count_ = 0;
   std::vector<Vec3f> positions_;
-  std::vector<PlyTriangle> triangles_;
+  TriangleCollector& out_;
+  bool vertices_read_ = false, direct_ = false;
+  std::vector<PlyTriangle> deferred_;
   std::vector<TriangleRun> runs_;
   std::vector<std::uint32_t> corners_;
 };
@@ -214,7 +238,7 @@ class PlyReader {
 
 void load_ply(const SourceFile& src, TriangleCollector& out) {
   const PlyHeader header = parse_ply_header(src);
-  PlyReader reader(src, header);
+  PlyReader reader(src, header, out);
   std::string trailing;
   if (header.format == PlyFormat::ascii) {
     PlyAsciiValues in(src, header.body_offset, header.header_lines + 1);
@@ -225,7 +249,7 @@ void load_ply(const SourceFile& src, TriangleCollector& out) {
     reader.read(in);
     trailing = in.trailing();
   }
-  reader.emit(out);
+  reader.emit_deferred();
   if (!trailing.empty()) out.warn(trailing);
 }
 

@@ -24,8 +24,8 @@ void load_file(const SourceFile& src, detail::TriangleCollector& out) {
     return detail::load_gltf(src, out);
   if (ext == "obj") return detail::load_obj(src, out);
   src.fail(
-      fmt::format("unknown scene format '{}' (expected .obj, .ply, .gltf or .glb, each "
-                  "optionally gzipped, or a builtin: spec)",
+      fmt::format("unknown scene format '{}': no PLY or glTF header, and the extension is not "
+                  ".obj, .ply, .gltf or .glb (each optionally .gz)",
                   ext));
 }
 

@@ -32,7 +32,7 @@ std::optional<T> parse_number(std::string_view t) {
   if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
   T v{};
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size() || t.empty()) return std::nullopt;
+  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
   return v;
 }
 

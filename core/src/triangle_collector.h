@@ -17,6 +17,7 @@ class TriangleCollector {
   TriangleCollector(const LoadOptions& options, Scene& scene) : options_(options), scene_(scene) {}
 
   void reserve(std::size_t n) { scene_.triangles.reserve(n); }
+  std::size_t size() const { return scene_.triangles.size(); }
 
   // `where()` names the triangle's source ("line 12", "face 7"); it is called only for the first
   // triangle of each degenerate kind, so loaders can pass a lambda that formats lazily.

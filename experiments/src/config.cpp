@@ -19,21 +19,31 @@ namespace epobvh {
 
 namespace {
 
-// A grid parameter: its key, whether it takes integers, and where it goes in BuildOptions. Adding
-// a builder option to the grids is one line here.
+// A grid parameter: its key, what values it takes, and where it goes in BuildOptions. Adding a
+// builder option to the grids is one line here (and one in TreeSpec::canonical()).
+enum class Kind { integer, number, boolean };
+
 struct Param {
   std::string_view key;
-  bool integer;
-  std::function<void(BuildOptions&, double)> set;
+  Kind kind;
+  std::function<void(BuildOptions&, double)> set;  // booleans arrive as 0 or 1
 };
 
 const std::vector<Param>& params() {
   static const std::vector<Param> p = {
-      {"max_leaf", true, [](BuildOptions& o, double v) { o.max_leaf = int(v); }},
-      {"min_leaf", true, [](BuildOptions& o, double v) { o.min_leaf = int(v); }},
-      {"bins", true, [](BuildOptions& o, double v) { o.bins = int(v); }},
-      {"alpha", false, [](BuildOptions& o, double v) { o.alpha = v; }},
-      {"seed", true, [](BuildOptions& o, double v) { o.seed = std::uint64_t(v); }},
+      {"max_leaf", Kind::integer, [](BuildOptions& o, double v) { o.max_leaf = int(v); }},
+      {"min_leaf", Kind::integer, [](BuildOptions& o, double v) { o.min_leaf = int(v); }},
+      {"bins", Kind::integer, [](BuildOptions& o, double v) { o.bins = int(v); }},
+      {"alpha", Kind::number, [](BuildOptions& o, double v) { o.alpha = v; }},
+      {"spatial_splits", Kind::boolean,
+       [](BuildOptions& o, double v) { o.spatial_splits = v != 0; }},
+      {"spatial_budget", Kind::number, [](BuildOptions& o, double v) { o.spatial_budget = v; }},
+      {"spatial_overlap", Kind::number,
+       [](BuildOptions& o, double v) { o.spatial_overlap_threshold = v; }},
+      {"presplit_budget", Kind::number, [](BuildOptions& o, double v) { o.presplit_budget = v; }},
+      {"epo_depth_weight", Kind::boolean,
+       [](BuildOptions& o, double v) { o.epo_depth_weight = v != 0; }},
+      {"seed", Kind::integer, [](BuildOptions& o, double v) { o.seed = std::uint64_t(v); }},
   };
   return p;
 }
@@ -69,6 +79,12 @@ class Reader {
     fail(n, key, integer ? "must be an integer" : "must be a number");
   }
 
+  double value(const toml::node* n, std::string_view key, Kind kind) const {
+    if (kind != Kind::boolean) return number(n, key, kind == Kind::integer);
+    if (!n->is_boolean()) fail(n, key, "must be true or false");
+    return n->as_boolean()->get() ? 1 : 0;
+  }
+
   double number(std::string_view key, double fallback, bool integer) const {
     const toml::node* n = get(key);
     return n ? number(n, key, integer) : fallback;
@@ -82,11 +98,11 @@ class Reader {
   }
 
   // A scalar or an array of scalars: the values of one grid axis.
-  std::vector<double> axis(std::string_view key, bool integer) const {
+  std::vector<double> axis(std::string_view key, Kind kind) const {
     const toml::node* n = get(key);
-    if (!n->is_array()) return {number(n, key, integer)};
+    if (!n->is_array()) return {value(n, key, kind)};
     std::vector<double> v;
-    for (const toml::node& e : *n->as_array()) v.push_back(number(&e, key, integer));
+    for (const toml::node& e : *n->as_array()) v.push_back(value(&e, key, kind));
     if (v.empty()) fail(n, key, "an empty list gives no trees");
     return v;
   }
@@ -220,10 +236,13 @@ void read_builder(const std::string& file, const toml::table& t, std::size_t i,
     if (!r.get(p.key)) continue;
     std::vector<TreeSpec> next;
     for (const TreeSpec& base : grid) {
-      for (double v : r.axis(p.key, p.integer)) {
+      for (double v : r.axis(p.key, p.kind)) {
         TreeSpec s = base;
         p.set(s.options, v);
-        s.label += fmt::format(" {}={}", p.key, v);
+        if (p.kind == Kind::boolean)
+          s.label += fmt::format(" {}={}", p.key, v != 0);
+        else
+          s.label += fmt::format(" {}={}", p.key, v);
         next.push_back(std::move(s));
       }
     }
@@ -278,9 +297,12 @@ HeatmapConfig read_heatmap(const std::string& file, const toml::table& t,
 
 std::string TreeSpec::canonical() const {
   const BuildOptions& o = options;
-  return fmt::format("builder={};max_leaf={};min_leaf={};bins={};alpha={};seed={};c_t={};c_i={}",
-                     builder, o.max_leaf, o.min_leaf, o.bins, o.alpha, o.seed, o.cost.c_t,
-                     o.cost.c_i);
+  return fmt::format(
+      "builder={};max_leaf={};min_leaf={};bins={};alpha={};spatial_splits={};spatial_budget={};"
+      "spatial_overlap={};presplit_budget={};epo_depth_weight={};seed={};c_t={};c_i={}",
+      builder, o.max_leaf, o.min_leaf, o.bins, o.alpha, o.spatial_splits, o.spatial_budget,
+      o.spatial_overlap_threshold, o.presplit_budget, o.epo_depth_weight, o.seed, o.cost.c_t,
+      o.cost.c_i);
 }
 
 const std::vector<std::string>& grid_parameters() {

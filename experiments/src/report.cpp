@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/results.h"

@@ -21,6 +21,11 @@ const std::vector<std::string>& result_columns() {
                                              "min_leaf",
                                              "bins",
                                              "alpha",
+                                             "spatial_splits",
+                                             "spatial_budget",
+                                             "spatial_overlap",
+                                             "presplit_budget",
+                                             "epo_depth_weight",
                                              "seed",
                                              "c_t",
                                              "c_i",
@@ -68,6 +73,11 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["min_leaf"] = o.min_leaf;
     row["bins"] = o.bins;
     row["alpha"] = o.alpha;
+    row["spatial_splits"] = o.spatial_splits;
+    row["spatial_budget"] = o.spatial_budget;
+    row["spatial_overlap"] = o.spatial_overlap_threshold;
+    row["presplit_budget"] = o.presplit_budget;
+    row["epo_depth_weight"] = o.epo_depth_weight;
     row["seed"] = o.seed;
     row["c_t"] = o.cost.c_t;
     row["c_i"] = o.cost.c_i;

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "epobvh/builder/build.h"
 #include "epobvh/core/parallel.h"
@@ -125,10 +127,14 @@ RunSummary run_experiment(const ExperimentConfig& config, const std::string& out
     const SceneEntry& entry = config.scenes[s];
     const auto load_start = Clock::now();
     Scene scene = load_scene(entry.path, entry.load);
+    const double load_seconds = since(load_start);
     const SceneBench bench(std::move(scene), config.rays, config.cost, entry.camera,
                            options.save_rays ? ray_dir(out_dir, config, entry) : "");
-    progress.note(fmt::format("{}: {} triangles, rays ready in {:.2f} s", entry.name,
-                              bench.scene().triangles.size(), since(load_start)));
+    progress.note(fmt::format(
+        "{}: {} triangles, loaded in {:.2f} s, rays and Embree's hits in {:.2f} s", entry.name,
+        bench.scene().triangles.size(), load_seconds, bench.prepare_seconds()));
+    for (const std::string& w : bench.scene().report.warnings)
+      progress.note(fmt::format("{}: warning: {}", entry.name, w));
     for (std::size_t t = 0; t < config.trees.size(); ++t) {
       if (!missing[s][t]) continue;
       const TreeSpec& tree = config.trees[t];

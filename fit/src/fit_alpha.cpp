@@ -1,3 +1,5 @@
+// The two models, their goodness of fit and leave-one-out error, and which explains m better.
+
 #include <fmt/format.h>
 
 #include <cmath>

@@ -1,12 +1,12 @@
 #include "epobvh/metrics/camera.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "epobvh/core/error.h"
 
@@ -50,12 +50,15 @@ Vec3f parse_vec(std::string_view value, const std::string& where) {
 void parse_entry(std::string_view entry, const std::string& where, Camera& c) {
   const std::size_t eq = entry.find('=');
   if (eq == std::string_view::npos)
-    throw InputError(fmt::format("{}: '{}' is not KEY=VALUE (keys: eye, target, up, fov)", where,
-                                 entry));
+    throw InputError(
+        fmt::format("{}: '{}' is not KEY=VALUE (keys: eye, target, up, fov)", where, entry));
   const std::string_view key = entry.substr(0, eq), value = entry.substr(eq + 1);
-  if (key == "eye") c.eye = parse_vec(value, where);
-  else if (key == "target") c.target = parse_vec(value, where);
-  else if (key == "up") c.up = parse_vec(value, where);
+  if (key == "eye")
+    c.eye = parse_vec(value, where);
+  else if (key == "target")
+    c.target = parse_vec(value, where);
+  else if (key == "up")
+    c.up = parse_vec(value, where);
   else if (key == "fov") {
     const auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), c.fov_y);
     if (ec != std::errc() || p != value.data() + value.size())
@@ -75,9 +78,9 @@ Camera parse_camera(std::string_view text, std::string_view source, const Camera
     if (end == std::string_view::npos) end = text.size();
     std::string_view l = text.substr(line_start, end - line_start);
     l = l.substr(0, l.find('#'));
-    const std::string where =
-        text.find('\n') == std::string_view::npos ? std::string(source)
-                                                  : fmt::format("{}:{}", source, line);
+    const std::string where = text.find('\n') == std::string_view::npos
+                                  ? std::string(source)
+                                  : fmt::format("{}:{}", source, line);
     std::size_t i = 0;
     while (i < l.size()) {
       const std::size_t j = l.find_first_of(" \t\r;", i);

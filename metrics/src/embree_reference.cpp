@@ -1,12 +1,12 @@
 #include "epobvh/metrics/embree_reference.h"
 
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
-
-#include <embree3/rtcore.h>
-#include <fmt/format.h>
 
 #include "epobvh/core/parallel.h"
 
@@ -47,8 +47,8 @@ EmbreeReference::EmbreeReference(const std::vector<Triangle>& triangles)
   RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
   const std::size_t n = triangles.size();
   // Embree pads buffers it allocates itself so that its 16-byte loads stay inside them.
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 12, 3 * n));
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 3 * n));
   auto* idx = static_cast<std::uint32_t*>(
       rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, n));
   m.check();
@@ -79,8 +79,8 @@ EmbreeReference::Result EmbreeReference::trace(const RaySet& rays) const {
     for (std::size_t i = b; i < e; ++i) {
       const Ray& r = rays.rays[i];
       RTCRayHit rh;
-      rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin, r.dir.x, r.dir.y, r.dir.z, 0.0f,
-                r.tmax,  0xFFFFFFFFu, 0, 0};
+      rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
+                r.dir.z, 0.0f,    r.tmax,  0xFFFFFFFFu, 0,       0};
       constexpr float inf = std::numeric_limits<float>::infinity();
       if (occlusion) {
         rtcOccluded1(scene, &ctx, &rh.ray);
@@ -106,27 +106,45 @@ float max_abs(const Vec3f& v) { return std::max({std::fabs(v.x), std::fabs(v.y),
 
 }  // namespace
 
-bool agrees(RayKind kind, const Ray& ray, float ours, float embree, bool strict) {
-  const bool a = std::isfinite(ours), b = std::isfinite(embree);
+bool agrees(RayKind kind, const Ray& ray, RayAnswer ours, RayAnswer embree, bool strict) {
+  const bool a = std::isfinite(ours.t), b = std::isfinite(embree.t);
   if (a != b) return false;
   if (!a || any_hit(kind)) return true;
-  double scale = std::max(std::fabs(double(ours)), std::fabs(double(embree)));
+  double scale = std::max(std::fabs(double(ours.t)), std::fabs(double(embree.t)));
   if (!strict) {
-    const float coords = std::max(max_abs(ray.org), max_abs(ray.org + ray.dir * embree));
+    if (ours.triangle == embree.triangle && ours.triangle != UINT32_MAX) return true;
+    const float coords = std::max(max_abs(ray.org), max_abs(ray.org + ray.dir * embree.t));
     scale = std::max(scale, 0.01 * double(coords));
   }
-  return std::fabs(double(ours) - double(embree)) <= 1e-4 * scale;
+  return std::fabs(double(ours.t) - double(embree.t)) <= 1e-4 * scale;
+}
+
+namespace {
+
+double agreement(const RaySet& rays, const std::vector<float>& ours_t,
+                 const std::vector<float>& embree_t, const std::uint32_t* ours_tri,
+                 const std::uint32_t* embree_tri, bool strict) {
+  const std::size_t n = rays.rays.size();
+  if (ours_t.size() != n || embree_t.size() != n)
+    throw std::invalid_argument("agreement: sizes differ");
+  if (n == 0) return 1.0;
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    same += agrees(rays.kind, rays.rays[i], {ours_t[i], ours_tri ? ours_tri[i] : UINT32_MAX},
+                   {embree_t[i], embree_tri ? embree_tri[i] : UINT32_MAX - 1}, strict);
+  return double(same) / double(n);
+}
+
+}  // namespace
+
+double agreement(const RaySet& rays, const TraceCounts& ours, const EmbreeReference::Result& embree,
+                 bool strict) {
+  return agreement(rays, ours.t, embree.t, ours.triangle.data(), embree.triangle.data(), strict);
 }
 
 double agreement(const RaySet& rays, const std::vector<float>& ours,
                  const std::vector<float>& embree, bool strict) {
-  if (ours.size() != embree.size() || ours.size() != rays.rays.size())
-    throw std::invalid_argument("agreement: sizes differ");
-  if (ours.empty()) return 1.0;
-  std::size_t same = 0;
-  for (std::size_t i = 0; i < ours.size(); ++i)
-    same += agrees(rays.kind, rays.rays[i], ours[i], embree[i], strict);
-  return double(same) / double(ours.size());
+  return agreement(rays, ours, embree, nullptr, nullptr, strict);
 }
 
 }  // namespace epobvh

@@ -1,9 +1,9 @@
 #include "epobvh/metrics/heatmap.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "epobvh/core/error.h"
 
@@ -23,7 +23,7 @@ namespace {
 using Rgb = std::array<std::uint8_t, 3>;
 constexpr Rgb kBackground{40, 40, 40}, kText{235, 235, 235};
 constexpr int kTextScale = 2;
-constexpr std::uint32_t kLabelWidth = 180;  // right of the colour bar: tick and mean labels
+constexpr std::uint32_t kLabelWidth = 200;  // right of the colour bar: tick and mean labels
 
 class Canvas {
  public:
@@ -47,14 +47,19 @@ class Canvas {
         const float* p = reinterpret_cast<const float*>(buf.data() + (q * 4 + v) * 16);
         for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
       }
-      rect(x + int(lo[0] * kTextScale), y + int(lo[1] * kTextScale),
-           x + int(hi[0] * kTextScale), y + int(hi[1] * kTextScale), c);
+      rect(x + int(lo[0] * kTextScale), y + int(lo[1] * kTextScale), x + int(hi[0] * kTextScale),
+           y + int(hi[1] * kTextScale), c);
     }
   }
 
  private:
   Image& img_;
 };
+
+int text_width(const std::string& s) {
+  std::string copy = s;
+  return stb_easy_font_width(copy.data()) * kTextScale;
+}
 
 double mean(const std::vector<float>& v) {
   double s = 0;
@@ -64,23 +69,40 @@ double mean(const std::vector<float>& v) {
 
 std::string number(double x) { return fmt::format("{:.4g}", x); }
 
-void colour_bar(Canvas& c, int x, int y, int h, double top,
+// The top of the shared scale: the 99.5th percentile of all panels' costs, so that a few extreme
+// pixels do not turn the rest dark; brighter pixels are clamped and the bar says so (">=").
+double scale_top(const std::vector<HeatmapPanel>& panels) {
+  std::vector<float> all;
+  for (const HeatmapPanel& p : panels) all.insert(all.end(), p.cost.begin(), p.cost.end());
+  const std::size_t k = std::min(all.size() - 1, std::size_t(0.995 * double(all.size())));
+  std::nth_element(all.begin(), all.begin() + std::ptrdiff_t(k), all.end());
+  const double top = all[k];
+  return top > 0 ? top : 1.0;
+}
+
+void colour_bar(Canvas& c, int x, int y, int h, double top, bool clamped,
                 const std::vector<HeatmapPanel>& panels) {
   const HeatmapLayout l = heatmap_layout();
+  const int line = 8 * kTextScale;
   for (int row = 0; row < h; ++row)
     c.rect(x, y + row, x + int(l.bar_width), y + row + 1,
            heat_colour(1.0 - (double(row) + 0.5) / double(h)));
   const int tx = x + int(l.bar_width) + 6;
-  c.text(tx, y, number(top), kText);
+  c.text(tx, y, (clamped ? ">=" : "") + number(top), kText);
   c.text(tx, y + h - 7 * kTextScale, "0", kText);
+  // Each panel's mean: a marker across the bar, tagged with the panel's number when there are
+  // several; the tags are pushed apart so that they never overlap.
+  int next_free = y + line;
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const double m = mean(panels[i].cost);
-    const int my = y + int(std::lround((1.0 - m / top) * (h - 1)));
-    c.rect(x - 4, my, tx, my + 2, kText);
-    const std::string who = panels.size() > 1 ? panels[i].label + " " : "";
-    // Labels of several means are stacked below the marker so that they do not overlap.
-    c.text(tx, std::clamp(my - 7 + int(i) * 8 * kTextScale, y + 8 * kTextScale, y + h),
-           "mean " + who + number(m), kText);
+    const int my = y + int(std::lround(std::min(1.0, m / top) * -(h - 1))) + h - 1;
+    c.rect(x - 4, my, tx - 2, my + 2, kText);
+    const std::string tag =
+        panels.size() > 1 ? fmt::format("mean{} {}", i + 1, number(m)) : "mean " + number(m);
+    const int last = y + h - line * int(panels.size() - i + 1);  // room for the rest and "0"
+    const int ty = std::max(std::min(my - 6, last), next_free);
+    c.text(tx, ty, tag, kText);
+    next_free = ty + line;
   }
 }
 
@@ -112,22 +134,22 @@ std::array<std::uint8_t, 3> heat_colour(double x) {
 HeatmapPanel heatmap_panel(const RaySet& primary, const TraceCounts& counts,
                            const CostConstants& cost, std::string label) {
   if (primary.kind != RayKind::primary)
-    throw InputError(fmt::format("--heatmap needs primary rays, got a {} set",
-                                 to_string(primary.kind)));
+    throw InputError(
+        fmt::format("--heatmap needs primary rays, got a {} set", to_string(primary.kind)));
   return {ray_costs(counts, cost), primary.width, primary.height, std::move(label)};
 }
 
 Image render_heatmap(const std::vector<HeatmapPanel>& panels) {
   if (panels.empty()) throw InputError("a heat map needs at least one panel");
   const std::uint32_t w = panels[0].width, h = panels[0].height;
-  double top = 0;
+  double max = 0;
   for (const HeatmapPanel& p : panels) {
     if (p.width != w || p.height != h || p.cost.size() != std::size_t(w) * h || w == 0)
       throw InputError(fmt::format("heat map panels must share one resolution ({}x{}), got {}x{}",
                                    w, h, p.width, p.height));
-    for (float c : p.cost) top = std::max(top, double(c));
+    for (float c : p.cost) max = std::max(max, double(c));
   }
-  if (!(top > 0)) top = 1;
+  const double top = scale_top(panels);
   const HeatmapLayout l = heatmap_layout();
   Image img;
   img.width = l.panel_x(panels.size(), w) + l.bar_width + 6 + kLabelWidth;
@@ -137,12 +159,17 @@ Image render_heatmap(const std::vector<HeatmapPanel>& panels) {
   c.rect(0, 0, int(img.width), int(img.height), kBackground);
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const int x0 = int(l.panel_x(i, w)), y0 = int(l.panel_y());
-    c.text(x0, 2, panels[i].label, kText);
+    const std::string tag = panels.size() > 1 ? fmt::format("{}: ", i + 1) : "";
+    std::string title =
+        fmt::format("{}{} (mean {})", tag, panels[i].label, number(mean(panels[i].cost)));
+    // Too wide for the panel: the mean is on the colour bar anyway.
+    if (text_width(title) > int(w)) title = tag + panels[i].label;
+    c.text(x0, 2, title, kText);
     for (std::uint32_t y = 0; y < h; ++y)
       for (std::uint32_t x = 0; x < w; ++x)
         c.set(x0 + int(x), y0 + int(y), heat_colour(panels[i].cost[y * w + x] / top));
   }
-  colour_bar(c, int(l.panel_x(panels.size(), w)), int(l.panel_y()), int(h), top, panels);
+  colour_bar(c, int(l.panel_x(panels.size(), w)), int(l.panel_y()), int(h), top, max > top, panels);
   return img;
 }
 

@@ -1,12 +1,12 @@
 // The ray file format of docs/traversal.md: a little-endian header, then each set's header and
 // its rays as raw 32-byte records (org, tmin, dir, tmax as float32).
+#include <fmt/format.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
-
-#include <fmt/format.h>
 
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/rays.h"
@@ -57,11 +57,10 @@ RaySet read_set(Cursor& c) {
   const std::size_t at = c.pos();
   SetHeader h;
   c.bytes(&h, sizeof h, "a ray set header");
-  if (h.kind > std::uint32_t(RayKind::ao))
-    c.fail(at, fmt::format("unknown ray kind {}", h.kind));
+  if (h.kind > std::uint32_t(RayKind::ao)) c.fail(at, fmt::format("unknown ray kind {}", h.kind));
   if (h.kind == std::uint32_t(RayKind::primary) && std::uint64_t(h.width) * h.height != h.count)
-    c.fail(at, fmt::format("primary set of {}x{} pixels holds {} rays", h.width, h.height,
-                           h.count));
+    c.fail(at,
+           fmt::format("primary set of {}x{} pixels holds {} rays", h.width, h.height, h.count));
   RaySet s;
   s.kind = RayKind(h.kind);
   s.width = h.width;
@@ -107,8 +106,8 @@ RayFile read_rays(const std::string& path) {
   std::uint32_t version = 0, sets = 0;
   c.bytes(&version, 4, "the version");
   if (version != kVersion)
-    c.fail(8, fmt::format("unsupported ray file version {} (this build reads {})", version,
-                          kVersion));
+    c.fail(8,
+           fmt::format("unsupported ray file version {} (this build reads {})", version, kVersion));
   c.bytes(&sets, 4, "the set count");
   RayFile f;
   c.bytes(&f.scene_fingerprint, 8, "the scene fingerprint");

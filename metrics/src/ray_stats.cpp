@@ -72,10 +72,11 @@ TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& trian
     RayTypeStats s = ray_stats(set, report.counts.back(), options.cost);
     if (embree) {
       const EmbreeReference::Result ref = embree->trace(set);
-      s.embree_agreement = agreement(set, report.counts.back().t, ref.t);
-      s.embree_agreement_strict = agreement(set, report.counts.back().t, ref.t, true);
+      s.embree_agreement = agreement(set, report.counts.back(), ref);
+      s.embree_agreement_strict = agreement(set, report.counts.back(), ref, true);
       s.embree_seconds = ref.seconds;
-      s.embree_mrays_per_second = ref.seconds > 0 ? double(set.rays.size()) / ref.seconds * 1e-6 : 0;
+      s.embree_mrays_per_second =
+          ref.seconds > 0 ? double(set.rays.size()) / ref.seconds * 1e-6 : 0;
     }
     report.sets.push_back(s);
   }

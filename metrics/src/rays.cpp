@@ -1,11 +1,11 @@
 #include "epobvh/metrics/rays.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
@@ -15,9 +15,12 @@ namespace epobvh {
 
 const char* to_string(RayKind kind) {
   switch (kind) {
-    case RayKind::primary: return "primary";
-    case RayKind::diffuse: return "diffuse";
-    case RayKind::ao: return "ao";
+    case RayKind::primary:
+      return "primary";
+    case RayKind::diffuse:
+      return "diffuse";
+    case RayKind::ao:
+      return "ao";
   }
   return "?";
 }
@@ -52,9 +55,12 @@ RaySetSpec parse_part(std::string_view spec, std::string_view part) {
     s.count = w * h;
     return s;
   }
-  if (kind == "diffuse") s.kind = RayKind::diffuse;
-  else if (kind == "ao") s.kind = RayKind::ao;
-  else bad_part(spec, part, "has an unknown ray kind");
+  if (kind == "diffuse")
+    s.kind = RayKind::diffuse;
+  else if (kind == "ao")
+    s.kind = RayKind::ao;
+  else
+    bad_part(spec, part, "has an unknown ray kind");
   if (!parse_count(value, s.count)) bad_part(spec, part, "needs a positive integer ray count");
   if (s.count > (std::uint64_t(1) << 32)) bad_part(spec, part, "asks for more than 2^32 rays");
   return s;
@@ -206,8 +212,7 @@ RaySet generate_rays(const std::vector<Triangle>& triangles, const RaySetSpec& s
 }
 
 std::vector<RaySet> generate_rays(const std::vector<Triangle>& triangles,
-                                  const std::vector<RaySetSpec>& specs,
-                                  const RayOptions& options) {
+                                  const std::vector<RaySetSpec>& specs, const RayOptions& options) {
   std::vector<RaySet> sets;
   for (const RaySetSpec& s : specs) sets.push_back(generate_rays(triangles, s, options));
   return sets;

@@ -11,6 +11,7 @@ TraceCounts trace(const Traverser& tree, const RaySet& rays) {
   TraceCounts out;
   out.counts.assign(n, RayCounts{});
   out.t.assign(n, 0.0f);
+  out.triangle.assign(n, UINT32_MAX);
   const bool occlusion = any_hit(rays.kind);
   const auto start = std::chrono::steady_clock::now();
   parallel_chunks(n, 1024, [&](std::size_t b, std::size_t e) {
@@ -18,6 +19,7 @@ TraceCounts trace(const Traverser& tree, const RaySet& rays) {
       const Ray& r = rays.rays[i];
       const Hit h = occlusion ? tree.occluded(r, out.counts[i]) : tree.intersect(r, out.counts[i]);
       out.t[i] = h.t;
+      out.triangle[i] = h.triangle;
     }
   });
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -68,15 +68,19 @@ Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
   tris_.reserve(ids_.size());
   for (std::uint32_t id : ids_) {
     if (id >= triangles.size())
-      throw InputError(fmt::format("tree refers to triangle {} of a scene of {}", id,
-                                   triangles.size()));
+      throw InputError(
+          fmt::format("tree refers to triangle {} of a scene of {}", id, triangles.size()));
     tris_.push_back(triangles[id]);
   }
   depth_ = inner_depth(bvh);
 }
 
-Hit Traverser::intersect(const Ray& ray, RayCounts& counts) const { return trace<false>(ray, counts); }
-Hit Traverser::occluded(const Ray& ray, RayCounts& counts) const { return trace<true>(ray, counts); }
+Hit Traverser::intersect(const Ray& ray, RayCounts& counts) const {
+  return trace<false>(ray, counts);
+}
+Hit Traverser::occluded(const Ray& ray, RayCounts& counts) const {
+  return trace<true>(ray, counts);
+}
 
 template <bool AnyHit>
 Hit Traverser::trace(const Ray& ray, RayCounts& counts) const {

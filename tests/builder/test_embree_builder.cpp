@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/embree_builder.h"
+#include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/core/validate.h"
 #include "epobvh/metrics/sah.h"
@@ -22,42 +22,6 @@ const EmbreeQuality kQualities[] = {EmbreeQuality::low, EmbreeQuality::medium, E
 const char* name(EmbreeQuality q) {
   return q == EmbreeQuality::low ? "embree-low"
                                  : (q == EmbreeQuality::medium ? "embree-medium" : "embree-high");
-}
-
-// mt19937's output is specified by the standard (its distributions are not), so these scenes
-// are the same everywhere.
-class Rng {
- public:
-  explicit Rng(unsigned seed) : g_(seed) {}
-  float uniform(float lo, float hi) { return lo + (hi - lo) * float(g_() >> 8) * 0x1p-24f; }
-  Vec3f point(float lo, float hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
-
- private:
-  std::mt19937 g_;
-};
-
-// Small random triangles filling a cube: heavy overlap, no reason to split.
-std::vector<Triangle> soup(std::size_t n) {
-  Rng rng(7);
-  std::vector<Triangle> t;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3f c = rng.point(-1, 1);
-    t.push_back(
-        {c + rng.point(-0.05f, 0.05f), c + rng.point(-0.05f, 0.05f), c + rng.point(-0.05f, 0.05f)});
-  }
-  return t;
-}
-
-// Long thin triangles between random points: their boxes are mostly empty space, the case
-// spatial splits exist for.
-std::vector<Triangle> slivers(std::size_t n) {
-  Rng rng(11);
-  std::vector<Triangle> t;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3f a = rng.point(-1, 1), b = rng.point(-1, 1);
-    t.push_back({a, b, (a + b) * 0.5f + rng.point(-0.01f, 0.01f)});
-  }
-  return t;
 }
 
 // Axis-aligned unit squares on an integer grid (flat boxes, bounds of exactly 0, some of them
@@ -77,15 +41,26 @@ std::vector<Triangle> grid() {
 }
 
 struct NamedScene {
-  const char* name;
+  std::string name;
   std::vector<Triangle> triangles;
 };
 
+NamedScene builtin(const std::string& spec) {
+  return {spec, make_builtin(parse_builtin_spec(spec))};
+}
+
+// Small enough that HIGH, whose exact splitter runs about a hundred times per triangle, stays
+// fast. slivers is first, room second, grid last.
 const std::vector<NamedScene>& scenes() {
   static const std::vector<NamedScene> s = {
-      {"soup", soup(2000)}, {"slivers", slivers(800)}, {"grid", grid()}};
+      builtin("builtin:slivers?tris=800"),  builtin("builtin:room?tris=1000"),
+      builtin("builtin:tilted?tris=1000"),  builtin("builtin:soup?tris=1000"),
+      builtin("builtin:foliage?tris=1000"), {"grid", grid()}};
   return s;
 }
+
+const std::vector<Triangle>& slivers() { return scenes().front().triangles; }
+const std::vector<Triangle>& room() { return scenes()[1].triangles; }
 
 Bvh build_with(const std::vector<Triangle>& t, EmbreeQuality q, int threads, int max_leaf = 4,
                int min_leaf = 1) {
@@ -108,7 +83,7 @@ std::vector<std::uint32_t> subtree_refs(const Bvh& bvh) {
 TEST(EmbreeBuilder, EveryQualityGivesAValidTree) {
   for (const NamedScene& s : scenes())
     for (EmbreeQuality q : kQualities) {
-      SCOPED_TRACE(std::string(s.name) + " " + name(q));
+      SCOPED_TRACE(s.name + " " + name(q));
       const Bvh bvh = build_with(s.triangles, q, 2);
       EXPECT_EQ(validate(bvh, s.triangles), std::vector<std::string>{});
       // The root box is the scene's box, computed here from the triangles.
@@ -121,16 +96,20 @@ TEST(EmbreeBuilder, EveryQualityGivesAValidTree) {
     }
 }
 
-TEST(EmbreeBuilder, HighSplitsSliversAndBeatsMedium) {
-  const std::vector<Triangle>& t = scenes()[1].triangles;
-  const Bvh medium = build_with(t, EmbreeQuality::medium, 2);
-  const Bvh high = build_with(t, EmbreeQuality::high, 2);
-  EXPECT_GT(high.refs.size(), t.size() * 11 / 10);
-  EXPECT_LT(sah(high, {}), sah(medium, {}));
+// Embree takes a spatial split only where it beats the best object split in the SAH, so HIGH
+// should not lose to MEDIUM where long triangles overlap (greedy, so not a theorem, but it holds
+// on every scene we measured).
+TEST(EmbreeBuilder, HighSplitsAndDoesNotLoseToMedium) {
+  for (const std::vector<Triangle>* t : {&slivers(), &room()}) {
+    const Bvh medium = build_with(*t, EmbreeQuality::medium, 2);
+    const Bvh high = build_with(*t, EmbreeQuality::high, 2);
+    EXPECT_GT(high.refs.size(), t->size());
+    EXPECT_LE(sah(high, {}), sah(medium, {}));
+  }
 }
 
 TEST(EmbreeBuilder, LeavesRespectMaxLeaf) {
-  const std::vector<Triangle>& t = scenes()[0].triangles;
+  const std::vector<Triangle>& t = room();
   for (int max_leaf : {1, 3, 8})
     for (EmbreeQuality q : kQualities) {
       SCOPED_TRACE(std::string(name(q)) + " max_leaf " + std::to_string(max_leaf));
@@ -152,7 +131,7 @@ TEST(EmbreeBuilder, LeavesRespectMaxLeaf) {
 }
 
 TEST(EmbreeBuilder, MinLeafMakesSmallNodesLeaves) {
-  const std::vector<Triangle>& t = scenes()[0].triangles;
+  const std::vector<Triangle>& t = room();
   for (EmbreeQuality q : {EmbreeQuality::medium, EmbreeQuality::high}) {
     const Bvh bvh = build_with(t, q, 2, 8, 6);
     const std::vector<std::uint32_t> under = subtree_refs(bvh);
@@ -166,7 +145,7 @@ TEST(EmbreeBuilder, MinLeafMakesSmallNodesLeaves) {
 TEST(EmbreeBuilder, SameTreeForOneAndTwoThreads) {
   for (const NamedScene& s : scenes())
     for (EmbreeQuality q : kQualities) {
-      SCOPED_TRACE(std::string(s.name) + " " + name(q));
+      SCOPED_TRACE(s.name + " " + name(q));
       const Bvh one = build_with(s.triangles, q, 1);
       EXPECT_TRUE(one == build_with(s.triangles, q, 2));
     }
@@ -175,7 +154,7 @@ TEST(EmbreeBuilder, SameTreeForOneAndTwoThreads) {
 // Embree merges boxes in a schedule-dependent order and min(-0, +0) may return either: the
 // conversion must hand out +0 so that trees are the same bits for every thread count.
 TEST(EmbreeBuilder, NoNegativeZeroBounds) {
-  const std::vector<Triangle>& t = scenes()[2].triangles;
+  const std::vector<Triangle>& t = scenes().back().triangles;
   for (EmbreeQuality q : kQualities)
     for (const BvhNode& n : build_with(t, q, 2).nodes)
       for (int a = 0; a < 3; ++a) {

@@ -109,7 +109,9 @@ void expect_valid(const Bvh& bvh, const std::vector<Triangle>& t, const std::str
   EXPECT_TRUE(problems.empty()) << what << ": " << (problems.empty() ? "" : problems.front());
   EXPECT_EQ(bvh.refs.size(), t.size()) << what << ": object splits reference each triangle once";
   for (const BvhNode& n : bvh.nodes) {
-    if (n.is_leaf()) ASSERT_LE(n.count, std::uint32_t(max_leaf)) << what;
+    if (n.is_leaf()) {
+      ASSERT_LE(n.count, std::uint32_t(max_leaf)) << what;
+    }
   }
 }
 

@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "epobvh/builder/build.h"
 #include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/scene.h"
+#include "epobvh/metrics/sah.h"
 #include "test_support.h"
 
 namespace epobvh {
@@ -149,6 +151,21 @@ TEST(Builtin, SliversAreLongThinAndDiagonal) {
     const Vec3f ext = t.bounds().extent();
     ASSERT_GT(std::min({ext.x, ext.y, ext.z}), 0.25 * e);
   }
+}
+
+// What the slivers are for: Embree's spatial-split builder must split many of them, and gain by
+// it, where it leaves the well-shaped sphere triangles alone.
+TEST(Builtin, SliversMakeTheSpatialSplitBuilderSplit) {
+  BuildOptions options;
+  options.threads = 1;
+  const auto slivers = make("slivers", 600, 5);
+  const Bvh medium = build(slivers, "embree-medium", options);
+  const Bvh high = build(slivers, "embree-high", options);
+  EXPECT_EQ(medium.refs.size(), slivers.size());
+  EXPECT_GT(high.refs.size(), slivers.size() * 13 / 10);
+  EXPECT_LT(sah(high, options.cost), 0.95 * sah(medium, options.cost));
+  const auto spheres = make("spheres", 600, 5);
+  EXPECT_LT(build(spheres, "embree-high", options).refs.size(), spheres.size() * 105 / 100);
 }
 
 TEST(Builtin, SpheresHaveUniformWellShapedTriangles) {

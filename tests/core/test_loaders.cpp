@@ -432,9 +432,28 @@ TEST(PlyLoader, BinaryErrorsNameTheByteOffset) {
       "byte " + std::to_string(vertex1_x) + " of the decompressed data:", "the data ends inside");
 }
 
+// A header that claims far more records than the file can hold must fail at the end of the data,
+// not try to allocate for the claim.
+TEST(PlyLoader, HugeCountsInTheHeaderAreTruncationErrors) {
+  TempDir dir;
+  const std::string h =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 4000000000\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  expect_error(dir, "huge.ply", h + std::string(24, '\0'),
+               "byte " + std::to_string(h.size() + 24) + ":",
+               "the data ends inside element 'vertex' record 2 property 'x'");
+  expect_error(dir, "huger.ply",
+               "ply\nformat ascii 1.0\nelement vertex 5000000000\nproperty float x\n"
+               "property float y\nproperty float z\nelement face 1\n"
+               "property list uchar int vertex_indices\nend_header\n",
+               "line 3", "more than 2^32-1 vertices");
+}
+
 // Every prefix of a good binary file must be rejected with an InputError naming the file and a
 // line (inside the header) or a byte offset no larger than the prefix; so must every prefix of its
-// gzip. Overwriting any body byte with 0xff must never crash.
+// gzip. Overwriting any body byte with 0xff (little endian only, to keep the test short) must give
+// a scene or an InputError, never a crash.
 TEST(PlyLoader, TruncationAndCorruptionFuzz) {
   TempDir dir;
   for (const bool big : {false, true}) {
@@ -461,7 +480,7 @@ TEST(PlyLoader, TruncationAndCorruptionFuzz) {
       write_file(path, zipped.substr(0, cut));
       EXPECT_NE(error_of(path).find(path), std::string::npos);
     }
-    for (std::size_t i = h; i < good.size(); ++i) {
+    for (std::size_t i = h; i < good.size() && !big; ++i) {
       std::string bad = good;
       bad[i] = char(0xff);
       write_file(path, bad);

@@ -205,6 +205,9 @@ TEST(FitAlpha, NegativeEpoWeightIsAnOffsetInDisguise) {
   EXPECT_NEAR(r.intercept.alpha, t.alpha, 4 * r.intercept.alpha_se);
   EXPECT_NEAR(r.intercept.c0, t.c0, 4 * r.intercept.c0_se);
   EXPECT_TRUE(r.intercept_preferred) << r.preference;
+  const std::string text = fit_report_text(r);
+  EXPECT_NE(text.find("alpha = 0 (no SE)  [on the bound 0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("preferred: m = c0 + k*p"), std::string::npos) << text;
 }
 
 TEST(FitAlpha, CorrelationsOfTheResult) {

@@ -37,13 +37,13 @@ struct Reference {
     const Traverser tree(bvh, tris);
     for (std::size_t i = 0; i < sets.size(); ++i) {
       const TraceCounts ours = trace(tree, sets[i]);
-      const double a = agreement(sets[i], ours.t, embree[i].t);
+      const double a = agreement(sets[i], ours, embree[i]);
       EXPECT_GE(a, 0.9999) << what << " " << to_string(sets[i].kind);
       std::size_t hits = 0;
       for (float t : ours.t) hits += std::isfinite(t);
       EXPECT_GT(hits, 0u) << what << " " << to_string(sets[i].kind);
-      std::printf("%s %s: agreement %.6f (strict %.6f)\n", what.c_str(),
-                  to_string(sets[i].kind), a, agreement(sets[i], ours.t, embree[i].t, true));
+      std::printf("%s %s: agreement %.6f (strict %.6f)\n", what.c_str(), to_string(sets[i].kind), a,
+                  agreement(sets[i], ours, embree[i], true));
     }
   }
 };

@@ -195,20 +195,11 @@ TEST(EpoBruteForce, EveryBuilder) {
   std::vector<Triangle> nondegenerate;
   for (const Triangle& t : tris)
     if (t.area() > 0) nondegenerate.push_back(t);
-  std::size_t checked = 0;
   for (const BuilderInfo& b : builders()) {
-    Bvh bvh;
-    try {
-      bvh = build(nondegenerate, b.name, options);
-    } catch (const std::logic_error& e) {
-      if (std::string(e.what()) == "todo") continue;  // not written yet
-      throw;
-    }
+    const Bvh bvh = build(nondegenerate, b.name, options);
     const double expected = test::brute_force_epo(bvh, nondegenerate, options.cost);
     EXPECT_NEAR(epo(bvh, nondegenerate).epo, expected, 1e-9 * expected) << b.name;
-    ++checked;
   }
-  EXPECT_GE(checked, 6u);  // sah, sweep, median and Embree's three
 }
 
 TEST(EpoDeterminism, SameBitsForAnyThreadCount) {
@@ -310,14 +301,8 @@ TEST(EpoSharedScene, SponzaEmbreeMediumNearTheReference) {
   const Scene scene = load_scene(path, load);
   BuildOptions options;
   options.threads = 1;
-  Bvh bvh;
-  try {
-    bvh = build(scene.triangles, "embree-medium", options);
-  } catch (const std::logic_error& e) {
-    if (std::string(e.what()) == "todo") GTEST_SKIP() << "embree-medium not written yet";
-    throw;
-  }
-  EXPECT_NEAR(epo(bvh, scene.triangles).epo, 9.454, 0.02 * 9.454);
+  const Bvh bvh = build(scene.triangles, "embree-medium", options);
+  EXPECT_NEAR(epo(bvh, scene.triangles).epo, 9.454, 0.005 * 9.454);
 }
 
 }  // namespace

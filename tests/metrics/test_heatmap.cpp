@@ -29,7 +29,9 @@ std::array<std::uint8_t, 3> pixel(const unsigned char* img, int width, int x, in
   return {p[0], p[1], p[2]};
 }
 
-double lightness(std::array<std::uint8_t, 3> c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
+double lightness(std::array<std::uint8_t, 3> c) {
+  return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
 
 TEST(Heatmap, ColourRisesInLightness) {
   double last = -1;

@@ -38,8 +38,8 @@ TEST(RaySpec, ParsesTheIssueExample) {
 }
 
 TEST(RaySpec, ErrorsNameTheBadPart) {
-  for (const char* bad : {"diffuse:0", "primary:10x", "primary:x5", "foo:3", "diffuse",
-                          "diffuse:12a", "ao:-4"}) {
+  for (const char* bad :
+       {"diffuse:0", "primary:10x", "primary:x5", "foo:3", "diffuse", "diffuse:12a", "ao:-4"}) {
     const std::string spec = std::string("ao:5,") + bad;
     const std::string msg = error_of([&] { parse_ray_spec(spec); });
     EXPECT_NE(msg.find(std::string("'") + bad + "'"), std::string::npos) << msg;
@@ -104,7 +104,8 @@ TEST(DiffuseRays, DirectionsAreCosineDistributedOnBothSides) {
 }
 
 TEST(DiffuseRays, ZeroAreaTrianglesAreNeverOrigins) {
-  std::vector<Triangle> t = {{{0, 0, 5}, {1, 1, 5}, {2, 2, 5}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+  std::vector<Triangle> t = {{{0, 0, 5}, {1, 1, 5}, {2, 2, 5}},
+                             {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
                              {{3, 3, 3}, {3, 3, 3}, {4, 4, 4}}};
   for (const Ray& r : diffuse(t, 5000).rays) EXPECT_LT(std::fabs(r.org.z), 1e-3);
 }
@@ -159,8 +160,9 @@ TEST(Camera, ParsesEntriesAndNamesErrors) {
   EXPECT_EQ(c.up, Vec3f(0, 1, 0));
   EXPECT_NE(error_of([] { parse_camera("eye=1,2", "--camera", Camera{}); }).find("--camera"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_camera("# view\neye=1,2,3\nzoom=2\n", "cam.txt", Camera{}); })
-                .find("cam.txt:3"),
+  EXPECT_NE(error_of([] {
+              parse_camera("# view\neye=1,2,3\nzoom=2\n", "cam.txt", Camera{});
+            }).find("cam.txt:3"),
             std::string::npos);
   EXPECT_THROW(parse_camera("eye=0,0,0 target=0,0,0", "x", Camera{}), InputError);
   EXPECT_THROW(parse_camera("up=0,0,-1", "x", Camera{}), InputError);  // parallel to the view

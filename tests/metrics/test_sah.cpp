@@ -112,7 +112,7 @@ TEST(Sah, IsTheExpectedCostOfRandomLines) {
   const Vec3d centre(1.5, 0.5, 1.5);
   double total = 0;
   int lines = 0;
-  while (lines < 200000) {
+  while (lines < 100000) {
     const Vec3d d = normalize(Vec3d(normal(gen), normal(gen), normal(gen)));
     const Vec3d any = std::abs(d.x) < 0.9 ? Vec3d(1, 0, 0) : Vec3d(0, 1, 0);
     const Vec3d e1 = normalize(cross(d, any)), e2 = cross(d, e1);

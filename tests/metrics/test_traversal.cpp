@@ -194,7 +194,8 @@ TEST(Traversal, CountsAreIdenticalWithOneAndTwoThreads) {
   const Bvh bvh = test::median_tree(tris);
   RayOptions ro;
   ro.seed = 9;
-  const std::vector<RaySet> sets = generate_rays(tris, parse_ray_spec("diffuse:20000,ao:5000,primary:64x48"), ro);
+  const std::vector<RaySet> sets =
+      generate_rays(tris, parse_ray_spec("diffuse:20000,ao:5000,primary:64x48"), ro);
   TraceOptions o;
   o.check_embree = false;
   o.threads = 1;

@@ -32,15 +32,22 @@ double cube_root(double x) {
 
 }  // namespace
 
-// Each sliver is an edge of length L in a diagonal direction plus an apex at distance w = L/500
-// to L/100 from it: the box of a triangle of area L w / 2 has a volume of order L^3.
+// Each sliver is an edge of length L = 3 to 9 (in the cube of side 10) within about 10 degrees of
+// one diagonal direction, plus an apex at distance w = L/500 to L/100 from it. Near-parallel
+// slivers hardly meet in space, but their boxes, of volume of order L^3 for an area of L w / 2,
+// overlap everywhere: object splits cannot separate them, spatial splits can.
 std::vector<Triangle> slivers(std::size_t tris, std::uint64_t seed) {
   Rng r(seed, 0);
   Mesh mesh;
   mesh.tris.reserve(tris);
+  const Vec3d main = diagonal(r);
   for (std::size_t i = 0; i < tris; ++i) {
-    const Vec3d p = in_cube(r), d = diagonal(r);
-    const double len = r.uniform(2, 6), w = len * r.uniform(0.002, 0.01);
+    Vec3d d;
+    do d = normalize(main + r.in_ball() * 0.2);
+    while (std::abs(d.x) < 0.3 || std::abs(d.y) < 0.3 || std::abs(d.z) < 0.3);
+    const Vec3d mid = in_cube(r);
+    const double len = r.uniform(3, 9), w = len * r.uniform(0.002, 0.01);
+    const Vec3d p = mid - d * (len / 2);
     Vec3d e;
     do e = cross(d, r.unit_vector());
     while (dot(e, e) < 0.01);

@@ -163,31 +163,33 @@ std::pair<int, int> floor_cells(double lu, double lv, double cells,
   return best;
 }
 
-// Pictures on the walls, then the floor, ceiling and walls tessellated into square-ish cells
-// whose size is chosen to bring the scene to `target` triangles.
-void shell(Mesh& mesh, std::uint64_t seed, double w, double d, std::size_t target) {
-  const Vec3d up(0, kHeight, 0);
-  const Rect walls[4] = {{{0, 0, 0}, {w, 0, 0}, up},
-                         {{w, 0, 0}, {0, 0, d}, up},
-                         {{w, 0, d}, {-w, 0, 0}, up},
-                         {{0, 0, d}, {0, 0, -d}, up}};
-  const std::size_t slots = 2 * std::size_t((w + d) / kBay);
-  Rng r(seed, kShellStream);
-  if (mesh.size() + 4 * kBoxTris * slots <= target) {
-    for (const Rect& wall : walls) {
-      const double len = length(wall.u);
-      const Vec3d along = wall.u / len, inward = cross(along, up) / kHeight;
-      for (int k = 0; k < int(len / kBay); ++k) {
-        if (!r.chance(0.5)) continue;
-        const double c = (k + 0.5) * kBay, hw = r.uniform(0.3, 0.8), hh = r.uniform(0.25, 0.55),
-                     y = r.uniform(1.4, 1.9);
-        const Vec3d a = wall.origin + along * (c - hw) + Vec3d(0, y - hh, 0);
-        const Vec3d b = wall.origin + along * (c + hw) + Vec3d(0, y + hh, 0) + inward * 0.03;
-        mesh.box(Boxd{}.extend(a).extend(b));
-      }
+// A picture, 3 cm thick, in half of the kBay-wide slots along each wall.
+void pictures(Mesh& mesh, Rng& r, const std::vector<Rect>& walls) {
+  for (const Rect& wall : walls) {
+    const double len = length(wall.u);
+    const Vec3d along = wall.u / len, inward = cross(along, wall.v) / kHeight;
+    for (int k = 0; k < int(len / kBay); ++k) {
+      if (!r.chance(0.5)) continue;
+      const double c = (k + 0.5) * kBay, hw = r.uniform(0.3, 0.8), hh = r.uniform(0.25, 0.55),
+                   y = r.uniform(1.4, 1.9);
+      const Vec3d a = wall.origin + along * (c - hw) + Vec3d(0, y - hh, 0);
+      const Vec3d b = wall.origin + along * (c + hw) + Vec3d(0, y + hh, 0) + inward * 0.03;
+      mesh.box(Boxd{}.extend(a).extend(b));
     }
   }
-  std::vector<Rect> faces(std::begin(walls), std::end(walls));
+}
+
+// Pictures on the walls (when the budget leaves room for them), then the walls, ceiling and floor
+// tessellated into square-ish cells whose size brings the scene to `target` triangles.
+void shell(Mesh& mesh, std::uint64_t seed, double w, double d, std::size_t target) {
+  const Vec3d up(0, kHeight, 0);
+  std::vector<Rect> faces = {{{0, 0, 0}, {w, 0, 0}, up},
+                             {{w, 0, 0}, {0, 0, d}, up},
+                             {{w, 0, d}, {-w, 0, 0}, up},
+                             {{0, 0, d}, {0, 0, -d}, up}};
+  const std::size_t slots = 2 * std::size_t((w + d) / kBay);
+  Rng r(seed, kShellStream);
+  if (mesh.size() + 4 * kBoxTris * slots <= target) pictures(mesh, r, faces);
   faces.push_back({{0, kHeight, 0}, {w, 0, 0}, {0, 0, d}});  // ceiling, facing down
   const Rect floor{{0, 0, 0}, {0, 0, d}, {w, 0, 0}};         // facing up
   auto cells = [&](const Rect& f, double s) {

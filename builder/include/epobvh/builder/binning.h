@@ -56,7 +56,14 @@ struct Bins {
 void bin_references(const NodeInfo& node, const BinMapping& map, Bins& bins);
 
 struct BinnedSearch {
-  int bins = 32;
+  int bins = 32;  // of large nodes
+
+  // Embree's bin count, min(bins, 4 + n / 20): a small node has few distinct centres, and
+  // binning it finely costs more than it finds. On the shared scenes it also keeps the SAH of the
+  // worst scene closest to Embree's (docs/builders.md).
+  int bins_for(std::size_t n) const {
+    return int(std::min<std::size_t>(std::size_t(bins), 4 + n / 20));
+  }
 
   struct Split {
     BinMapping map;
@@ -68,10 +75,8 @@ struct BinnedSearch {
   template <SplitCost C>
   std::optional<Split> find(const NodeInfo& node, const C& cost,
                             const typename C::State& state) const {
-    const int used_bins = std::min(bins, int(4 + 0.05f * float(node.size())));
-    const BinMapping map(node, used_bins);
-    const int bins = used_bins;
-    Bins b(bins);
+    const BinMapping map(node, bins_for(node.size()));
+    Bins b(map.bins);
     bin_references(node, map, b);
     std::optional<Split> best;
     for (int axis = 0; axis < 3; ++axis) {
@@ -81,7 +86,7 @@ struct BinnedSearch {
       // scoring only those is what makes the search cheap there.
       BinArray<int> used;
       int m = 0;
-      for (int i = 0; i < bins; ++i) {  // branch-free: emptiness is unpredictable
+      for (int i = 0; i < map.bins; ++i) {  // branch-free: emptiness is unpredictable
         used[m] = i;
         m += b.count[axis][i] != 0;
       }

@@ -5,7 +5,6 @@
 // so the builders never assume that the references are a permutation of the triangles.
 
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "epobvh/core/triangle.h"

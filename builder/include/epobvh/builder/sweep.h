@@ -5,7 +5,6 @@
 // node.
 
 #include <cstdint>
-#include <cstdlib>
 #include <optional>
 #include <vector>
 

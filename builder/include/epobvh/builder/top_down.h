@@ -38,7 +38,7 @@ class TopDown {
   // threshold): large enough that a task outweighs its Subtree, small enough to balance 2 cores.
   static constexpr std::size_t kParallelSize = 1024;
   // Beyond this depth the search is skipped and nodes split by the median, which bounds the stack
-  // depth on adversarial input (nested triangles of geometric sizes) at about 2^10 + log2(n).
+  // depth on adversarial input (nested triangles of geometric sizes) at about 1024 + log2(n).
   static constexpr int kMaxSearchDepth = 1024;
 
   TopDown(C cost, S search, LeafLimits limits)
@@ -47,8 +47,9 @@ class TopDown {
   Bvh build(std::vector<Reference> refs, std::uint32_t triangle_count) const {
     const NodeInfo root = make_node_info(refs, 0);
     Subtree top;
-    top.nodes.emplace_back();  // the root's slot
-    top.nodes[0] = node(root, cost_.root_state(root), top);
+    top.nodes.emplace_back();                                   // the root's slot
+    const BvhNode r = node(root, cost_.root_state(root), top);  // appends to top.nodes
+    top.nodes[0] = r;
     return flatten(top, triangle_count);
   }
 

@@ -13,13 +13,15 @@ struct LoadOptions {
   // Zero-area triangles are dropped unless this is set. Non-finite triangles are always dropped
   // (they cannot be bounded); both are counted in the LoadReport.
   bool keep_degenerate = false;
-  // Large files (more than a million triangles) are cached as a raw triangle soup next to the
-  // system temp dir, keyed by path, size and mtime; see docs/formats.md.
-  bool use_cache = true;
 };
 
-// Loads a scene from a file path or a "builtin:" spec. Throws InputError naming the file and the
-// line (text formats) or byte offset (binary formats) of the first problem.
+// Loads a scene from a file path or a "builtin:" spec. The format is recognised by content (a PLY
+// header, the GLB or gzip magic) or else by extension; docs/formats.md lists what is accepted.
+// Throws InputError naming the file and the line (text formats) or byte offset (binary formats;
+// into the decompressed data for gzip) of the first problem. There is no cache: the 7.7M-triangle
+// sanmiguel_partial.ply.gz loads in about 3 s of CPU time.
+// Warnings (degenerate triangles dropped or kept, trailing data ignored) go to
+// Scene::report.warnings, each naming the file and the first offending line, face or byte.
 Scene load_scene(const std::string& spec, const LoadOptions& options = {});
 
 }  // namespace epobvh

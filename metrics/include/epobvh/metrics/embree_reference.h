@@ -7,6 +7,7 @@
 
 #include "epobvh/core/triangle.h"
 #include "epobvh/metrics/rays.h"
+#include "epobvh/metrics/trace.h"
 
 namespace epobvh {
 
@@ -33,15 +34,24 @@ class EmbreeReference {
   std::unique_ptr<Impl> impl_;
 };
 
-// Does a ray agree? Both miss, or both hit and (closest-hit kinds) the distances agree to
-// relative 1e-4: |t - t'| <= 1e-4 * max(t, t', s). For ao only occluded or not is compared.
-// s is the floor of float resolution: 0.01 * the largest coordinate magnitude of the origin and
-// the hit point, i.e. |t - t'| <= 1e-6 of the coordinates (about 17 float ulps). Without it a
-// hit a few thousandths of the scene away from the origin (common for diffuse rays in crevices)
-// would be judged on digits that neither float kernel computes: both err by a few ulps of the
-// coordinates, not of t (docs/traversal.md). `strict` drops the floor.
-bool agrees(RayKind kind, const Ray& ray, float ours, float embree, bool strict = false);
+// Does a ray agree? Both miss, or both hit and (closest-hit kinds) they hit the same triangle or
+// the distances agree to relative 1e-4: |t - t'| <= 1e-4 * max(t, t', s). For ao only occluded
+// or not is compared. s is a floor at float resolution: 0.01 * the largest coordinate magnitude of
+// the origin and the hit point, i.e. |t - t'| <= 1e-6 of the coordinates (about 17 float ulps).
+// Why both (docs/traversal.md): on the same triangle the two kernels differ only in arithmetic,
+// and Embree's float distance is off by up to 1e-4 relative on grazing hits of slivers where ours
+// (double-precision plane equation) is exact; and for hits a few thousandths of the scene away
+// from the origin the t digits that 1e-4 asks for are below float resolution in both kernels.
+// `strict` is the bare test: hit or miss equal and |t - t'| <= 1e-4 * max(t, t').
+struct RayAnswer {
+  float t;
+  std::uint32_t triangle;  // UINT32_MAX when unknown or a miss
+};
+bool agrees(RayKind kind, const Ray& ray, RayAnswer ours, RayAnswer embree, bool strict = false);
 // The fraction of rays that agree.
+double agreement(const RaySet& rays, const TraceCounts& ours, const EmbreeReference::Result& embree,
+                 bool strict = false);
+// The same from the distances alone (no same-triangle rule): slightly lower on sliver scenes.
 double agreement(const RaySet& rays, const std::vector<float>& ours,
                  const std::vector<float>& embree, bool strict = false);
 

@@ -1,7 +1,8 @@
 #pragma once
 // Heat maps of the per-pixel traversal cost of primary rays: one or more panels of the same view
-// side by side, one shared colour scale from 0 to the largest cost of all panels, and a colour
-// bar that shows the scale and every panel's mean.
+// side by side, one shared colour scale from 0 to the 99.5th percentile of all panels' costs
+// (brighter pixels are clamped, and the bar's top label says ">="), and a colour bar that shows
+// the scale and every panel's mean (also in the panel titles).
 
 #include <array>
 #include <cstdint>

@@ -24,9 +24,10 @@ struct RayTypeStats {
   double lcv = 0;
   // Fraction of rays on which our kernel and Embree agree (embree_reference.h); NaN if not checked.
   double embree_agreement = 0;
-  double embree_agreement_strict = 0;  // the same without the float-resolution floor
-  double trace_seconds = 0, mrays_per_second = 0;    // our counting kernel
-  double embree_seconds = 0, embree_mrays_per_second = 0;  // rtcIntersect1/rtcOccluded1; 0 if not run
+  double embree_agreement_strict = 0;              // the same without the float-resolution floor
+  double trace_seconds = 0, mrays_per_second = 0;  // our counting kernel
+  double embree_seconds = 0,
+         embree_mrays_per_second = 0;  // rtcIntersect1/rtcOccluded1; 0 if not run
 };
 
 // Statistics of one traced set (deterministic: the sums run in ray order).
@@ -34,7 +35,7 @@ RayTypeStats ray_stats(const RaySet& rays, const TraceCounts& counts, const Cost
 
 struct TraceOptions {
   CostConstants cost;
-  int threads = 0;         // 0: all cores; the counts are identical for every value
+  int threads = 0;  // 0: all cores; the counts are identical for every value
   bool check_embree = true;
 };
 

@@ -35,7 +35,7 @@ inline bool any_hit(RayKind kind) { return kind == RayKind::ao; }
 // One part of a spec string: "diffuse:N", "ao:N" or "primary:WxH".
 struct RaySetSpec {
   RayKind kind = RayKind::diffuse;
-  std::uint64_t count = 0;            // rays (width * height for primary)
+  std::uint64_t count = 0;              // rays (width * height for primary)
   std::uint32_t width = 0, height = 0;  // primary only
 };
 

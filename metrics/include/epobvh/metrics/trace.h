@@ -14,7 +14,8 @@ struct TraceCounts {
   // Per ray: the hit distance (closest-hit kinds) or the distance of the hit that stopped the
   // any-hit traversal (ao); +inf for a miss.
   std::vector<float> t;
-  double seconds = 0;  // wall time of the traversal alone
+  std::vector<std::uint32_t> triangle;  // per ray: the hit triangle, UINT32_MAX for a miss
+  double seconds = 0;                   // wall time of the traversal alone
 };
 
 // Closest-hit for primary and diffuse sets, any-hit for ao. Uses the threads the caller allows

@@ -46,9 +46,9 @@ class Traverser {
   // Throws InputError when the tree refers to a triangle or node that does not exist.
   Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles);
 
-  // The nearest hit in (ray.tmin, ray.tmax].
+  // The nearest hit in [ray.tmin, ray.tmax].
   Hit intersect(const Ray& ray, RayCounts& counts) const;
-  // Any hit in (ray.tmin, ray.tmax]; traversal stops at the first one found.
+  // Any hit in [ray.tmin, ray.tmax]; traversal stops at the first one found.
   Hit occluded(const Ray& ray, RayCounts& counts) const;
 
   std::uint32_t depth() const { return depth_; }
@@ -60,9 +60,9 @@ class Traverser {
   Hit trace_with_stack(const Ray& ray, RayCounts& counts, TraversalStackEntry* stack) const;
 
   std::vector<BvhNode> nodes_;
-  std::vector<Triangle> tris_;       // tris_[k] = triangles[bvh.refs[k]]
-  std::vector<std::uint32_t> ids_;   // bvh.refs
-  std::uint32_t depth_ = 0;          // inner nodes on the longest root-leaf path
+  std::vector<Triangle> tris_;      // tris_[k] = triangles[bvh.refs[k]]
+  std::vector<std::uint32_t> ids_;  // bvh.refs
+  std::uint32_t depth_ = 0;         // inner nodes on the longest root-leaf path
 };
 
 }  // namespace epobvh

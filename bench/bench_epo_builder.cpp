@@ -1,0 +1,143 @@
+// The `epo` builder beside the baselines on the same scenes and rays: SAH, exact EPO (and the
+// builder's own estimate of it), references per triangle, build time, and the measured cost per
+// diffuse and primary ray of the counting traversal, with the diffuse cost as a ratio to
+// embree-high. Prints a Markdown table for docs/results.md.
+//
+//   bench_epo_builder [--threads N] [--rays N] [--config NAME]... [SCENE...]
+//
+// A config is a builder name, or epo:KEY=VALUE,... with keys alpha, spatial (0/1), presplit
+// (budget), budget (spatial budget), weight (depth/plain). Default configs: sah, sweep,
+// embree-medium, embree-high and epo at alpha 0.25, 0.5, 0.75. Default scenes: builtin:room.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "epobvh/builder/build.h"
+#include "epobvh/builder/epo_builder.h"
+#include "epobvh/core/parallel.h"
+#include "epobvh/core/scene_io.h"
+#include "epobvh/metrics/epo.h"
+#include "epobvh/metrics/ray_stats.h"
+#include "epobvh/metrics/sah.h"
+#include "epobvh/metrics/trace.h"
+
+using namespace epobvh;
+
+namespace {
+
+struct Args {
+  int threads = 0;
+  std::uint64_t rays = 1000000;
+  std::vector<std::string> configs, scenes;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "--threads" && i + 1 < argc)
+      a.threads = std::stoi(argv[++i]);
+    else if (s == "--rays" && i + 1 < argc)
+      a.rays = std::stoull(argv[++i]);
+    else if (s == "--config" && i + 1 < argc)
+      a.configs.push_back(argv[++i]);
+    else
+      a.scenes.push_back(s);
+  }
+  if (a.configs.empty())
+    a.configs = {"sah",           "sweep",         "embree-medium", "embree-high", "epo:alpha=0.25",
+                 "epo:alpha=0.5", "epo:alpha=0.75"};
+  if (a.scenes.empty()) a.scenes.push_back("builtin:room");
+  return a;
+}
+
+// "epo:alpha=0.5,spatial=1" -> builder "epo" and its options.
+std::string configure(const std::string& config, BuildOptions& o) {
+  const auto colon = config.find(':');
+  if (colon == std::string::npos) return config;
+  std::stringstream ss(config.substr(colon + 1));
+  std::string kv;
+  while (std::getline(ss, kv, ',')) {
+    const auto eq = kv.find('=');
+    const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
+    if (k == "alpha")
+      o.alpha = std::stod(v);
+    else if (k == "spatial")
+      o.spatial_splits = v == "1";
+    else if (k == "presplit")
+      o.presplit_budget = std::stod(v);
+    else if (k == "budget")
+      o.spatial_budget = std::stod(v);
+    else if (k == "overlap")
+      o.spatial_overlap_threshold = std::stod(v);
+    else if (k == "weight")
+      o.epo_depth_weight = v != "plain";
+    else
+      throw std::runtime_error("unknown config key " + k);
+  }
+  return config.substr(0, colon);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void bench_scene(const std::string& spec, const Args& a) {
+  LoadOptions lo;
+  lo.keep_degenerate = true;
+  const Scene scene = load_scene(spec, lo);
+  const std::vector<Triangle>& tris = scene.triangles;
+  const std::string name =
+      spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::path(spec).stem().stem().string();
+  ThreadLimit limit(a.threads);
+  const std::string ray_spec =
+      fmt::format("diffuse:{},primary:1000x{}", a.rays, std::max<std::uint64_t>(1, a.rays / 1000));
+  const std::vector<RaySet> sets = generate_rays(tris, parse_ray_spec(ray_spec), RayOptions{});
+  double high_diffuse = 0;
+  for (const std::string& config : a.configs) {
+    BuildOptions o;
+    o.threads = a.threads;
+    const std::string builder = configure(config, o);
+    EpoBuildStats stats;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Bvh bvh = builder == "epo" ? build_epo(tris, o, stats) : build(tris, builder, o);
+    const double build_s = seconds_since(t0);
+    const EpoResult e = epo(bvh, tris);
+    const Traverser tree(bvh, tris);
+    double cost[2] = {0, 0};
+    for (std::size_t i = 0; i < sets.size() && i < 2; ++i)
+      cost[i] = ray_stats(sets[i], trace(tree, sets[i]), o.cost).mean_cost;
+    if (config == "embree-high") high_diffuse = cost[0];
+    const std::string estimate =
+        builder == "epo" ? fmt::format("{:.3f}", stats.estimated_epo) : std::string("-");
+    const std::string ratio =
+        high_diffuse > 0 ? fmt::format("{:.3f}", cost[0] / high_diffuse) : std::string("-");
+    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f | %.2f | %.2f | %.2f | %s |\n", name.c_str(),
+                config.c_str(), sah(bvh, o.cost), e.epo, estimate.c_str(),
+                double(bvh.refs.size()) / double(tris.size()), build_s, cost[0], cost[1],
+                ratio.c_str());
+    std::fflush(stdout);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  std::printf(
+      "threads %d, %llu diffuse and %llu primary rays; c_t 1.2, c_i 1, max leaf 4, 32 bins; "
+      "zero-area triangles kept\n\n",
+      ThreadLimit(a.threads).threads(), static_cast<unsigned long long>(a.rays),
+      static_cast<unsigned long long>(1000 * std::max<std::uint64_t>(1, a.rays / 1000)));
+  std::printf(
+      "| scene | builder | SAH | EPO | EPO est. | refs/tri | build s | diffuse cost | primary "
+      "cost | diffuse / embree-high |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& s : a.scenes) bench_scene(s, a);
+}

@@ -1,0 +1,31 @@
+#pragma once
+// The `epo` builder (issue 5): the top-down recursion of top_down.h with the SAH+EPO split cost
+// (epo_cost.h) and its binned search (epo_search.h). docs/builder.md derives the cost.
+
+#include <cstddef>
+#include <vector>
+
+#include "epobvh/builder/options.h"
+#include "epobvh/core/bvh.h"
+#include "epobvh/core/triangle.h"
+
+namespace epobvh {
+
+// What the builder knew about the EPO of the tree it built, per node (by index in Bvh::nodes) and
+// summed with the weights of metrics/epo.h (C_n = c_t or c_i |n|, divided by A_P).
+struct EpoBuildStats {
+  // Area((S \ Q(n)) ∩ B_n) from the foreign lists the recursion handed down: exact.
+  std::vector<double> node_area;
+  // The same area as the split search estimated it when it chose the split that made n (the
+  // root's is 0; a node made by the median fallback has its exact value).
+  std::vector<double> node_estimate;
+  double exact_epo = 0, estimated_epo = 0;
+  std::size_t foreign_entries = 0;  // foreign list entries over all nodes
+  std::size_t references = 0;
+};
+
+Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options);
+Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
+              EpoBuildStats& stats);
+
+}  // namespace epobvh

@@ -1,0 +1,97 @@
+#include "epobvh/builder/epo_builder.h"
+
+#include "epobvh/builder/epo_cost.h"
+#include "epobvh/builder/epo_presplit.h"
+#include "epobvh/builder/epo_search.h"
+#include "epobvh/builder/top_down.h"
+#include "epobvh/core/parallel.h"
+
+namespace epobvh {
+
+namespace {
+
+double total_area(const std::vector<Triangle>& t) {
+  return deterministic_sum<double>(t.size(), 16384, [&](std::size_t b, std::size_t e) {
+    double s = 0;
+    for (std::size_t i = b; i < e; ++i) s += t[i].area();
+    return s;
+  });
+}
+
+// Reference counts under every node (leaves before their ancestors: children follow parents).
+std::vector<std::uint32_t> subtree_sizes(const Bvh& bvh) {
+  std::vector<std::uint32_t> n(bvh.nodes.size(), 0);
+  for (std::size_t i = bvh.nodes.size(); i-- > 0;) {
+    const BvhNode& x = bvh.nodes[i];
+    n[i] = x.is_leaf() ? x.count : n[x.left()] + n[x.right()];
+  }
+  return n;
+}
+
+void collect(const Bvh& bvh, const EpoLog& log, const BuildOptions& o, double a_p,
+             EpoBuildStats& s) {
+  const auto sizes = subtree_sizes(bvh);
+  const auto exact = log.exact(), est = log.estimates();
+  s.node_area.assign(bvh.nodes.size(), 0.0);
+  s.node_estimate.assign(bvh.nodes.size(), 0.0);
+  s.exact_epo = s.estimated_epo = 0;
+  for (std::size_t i = 1; i < bvh.nodes.size(); ++i) {
+    const BvhNode& n = bvh.nodes[i];
+    const EpoLog::Entry* x = find_entry(exact, n.bounds, sizes[i]);
+    const EpoLog::Entry* e = find_entry(est, n.bounds, sizes[i]);
+    s.node_area[i] = x ? x->value : 0.0;
+    s.node_estimate[i] = e ? e->value : s.node_area[i];
+    const double c = n.is_leaf() ? o.cost.c_i * n.count : o.cost.c_t;
+    s.exact_epo += c * s.node_area[i];
+    s.estimated_epo += c * s.node_estimate[i];
+  }
+  if (a_p > 0) {
+    s.exact_epo /= a_p;
+    s.estimated_epo /= a_p;
+  }
+  s.foreign_entries = log.foreign_entries();
+  s.references = bvh.refs.size();
+}
+
+Bvh run(const std::vector<Triangle>& triangles, const BuildOptions& o, EpoLog* log, double a_p) {
+  std::vector<Reference> refs =
+      o.presplit_budget > 0
+          ? presplit(triangles, o.presplit_budget,
+                     o.presplit_by_overlap ? PresplitPriority::overlap : PresplitPriority::area)
+          : make_references(triangles);
+  Boxf root;
+  for (const Reference& r : refs) root.extend(r.bounds);
+  EpoCost cost;
+  cost.cost = o.cost;
+  cost.alpha = o.alpha;
+  cost.scale = a_p > 0 ? double(root.area()) / a_p : 0.0;
+  cost.depth_weight = o.epo_depth_weight;
+  cost.max_leaf = o.max_leaf;
+  cost.budget = o.spatial_splits ? o.spatial_budget * double(triangles.size()) : 0.0;
+  cost.unique_refs = !o.spatial_splits && refs.size() == triangles.size();
+  cost.triangles = &triangles;
+  cost.log = log;
+  EpoSearch search{o.bins, &triangles, log};
+  search.spatial = o.spatial_splits;
+  search.overlap_threshold = o.spatial_overlap_threshold;
+  search.root_area = double(root.area());
+  return TopDown<EpoCost, EpoSearch>(cost, search, {o.min_leaf, o.max_leaf})
+      .build(std::move(refs), std::uint32_t(triangles.size()));
+}
+
+}  // namespace
+
+Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options) {
+  return run(triangles, options, nullptr, total_area(triangles));
+}
+
+Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
+              EpoBuildStats& stats) {
+  const double a_p = total_area(triangles);
+  EpoLog log;
+  Bvh bvh = run(triangles, options, &log, a_p);
+  collect(bvh, log, options, a_p, stats);
+  return bvh;
+}
+
+}  // namespace epobvh

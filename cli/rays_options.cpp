@@ -1,0 +1,53 @@
+#include "rays_options.h"
+
+#include <fmt/format.h>
+
+#include "common.h"
+#include "epobvh/core/error.h"
+#include "epobvh/metrics/camera.h"
+
+namespace epobvh::cli {
+
+void add_ray_options(CLI::App& cmd, RayArgs& a) {
+  cmd.add_option("--rays", a.spec, "ray sets, e.g. diffuse:1000000,primary:1024x768,ao:1000000");
+  cmd.add_option("--camera", a.camera,
+                 "primary camera: \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\" (default: from the "
+                 "scene bounds)");
+  cmd.add_option("--camera-file", a.camera_file, "a file with the camera in the same syntax")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--ray-file", a.ray_file, "trace the ray sets saved in this file")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--save-rays", a.save_rays, "save the generated ray sets to this file");
+  cmd.add_flag("--no-embree-check", a.no_embree, "skip the cross-check with Embree's intersector");
+}
+
+bool wants_rays(const RayArgs& a) { return !a.spec.empty() || !a.ray_file.empty(); }
+
+std::vector<RaySet> ray_sets(const Scene& scene, RayArgs& a, std::uint64_t seed) {
+  if (!a.ray_file.empty()) {
+    if (!a.spec.empty()) throw InputError("give --rays or --ray-file, not both");
+    RayFile f = staged("reading " + a.ray_file, [&] { return read_rays(a.ray_file); });
+    if (f.scene_fingerprint != fingerprint(scene.triangles))
+      throw InputError(fmt::format("{}: the rays were generated for another scene than {}",
+                                   a.ray_file, scene.name));
+    return std::move(f.sets);
+  }
+  a.options.seed = seed;
+  if (!a.camera_file.empty()) {
+    a.options.camera = read_camera(a.camera_file, default_camera(summarize(scene).bounds));
+    a.options.has_camera = true;
+  }
+  if (!a.camera.empty()) {
+    const Camera base = a.options.has_camera ? a.options.camera
+                                             : default_camera(summarize(scene).bounds);
+    a.options.camera = parse_camera(a.camera, "--camera", base);
+    a.options.has_camera = true;
+  }
+  const auto specs = parse_ray_spec(a.spec);
+  auto sets = staged("generating rays " + a.spec,
+                     [&] { return generate_rays(scene.triangles, specs, a.options); });
+  if (!a.save_rays.empty()) write_rays(a.save_rays, {fingerprint(scene.triangles), sets});
+  return sets;
+}
+
+}  // namespace epobvh::cli

@@ -1,0 +1,199 @@
+// The `epo` builder (issue 5): alpha 0 gives the `sah` tree, trees are valid and the same for any
+// thread count, the chopped histograms against direct clipping, and the overlap the builder
+// handed down against metrics/epo.h's exact EPO.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "epobvh/builder/build.h"
+#include "epobvh/builder/epo_builder.h"
+#include "epobvh/builder/epo_slabs.h"
+#include "epobvh/core/builtin_scenes.h"
+#include "epobvh/core/error.h"
+#include "epobvh/core/parallel.h"
+#include "epobvh/core/validate.h"
+#include "epobvh/metrics/epo.h"
+#include "test_support.h"
+
+namespace epobvh {
+namespace {
+
+std::vector<Triangle> scene(const std::string& kind, std::size_t tris = 4000) {
+  return make_builtin({kind, tris, 7});
+}
+
+BuildOptions epo_options(double alpha) {
+  BuildOptions o;
+  o.alpha = alpha;
+  return o;
+}
+
+TEST(EpoBuilder, AlphaZeroIsTheSahTree) {
+  for (const char* kind : {"room", "soup", "foliage", "slivers"}) {
+    const auto t = scene(kind);
+    BuildOptions o = epo_options(0.0);
+    EXPECT_TRUE(build(t, "epo", o) == build(t, "sah", o)) << kind;
+    o.bins = 8;
+    o.max_leaf = 8;
+    o.min_leaf = 2;
+    EXPECT_TRUE(build(t, "epo", o) == build(t, "sah", o)) << kind << " (8 bins, leaves 2..8)";
+  }
+}
+
+TEST(EpoBuilder, PositiveAlphaChangesTheTree) {
+  const auto t = scene("room");
+  EXPECT_FALSE(build(t, "epo", epo_options(0.9)) == build(t, "sah", epo_options(0.9)));
+}
+
+// The modes of the builder: object splits, spatial splits, pre-splits, both.
+std::vector<BuildOptions> modes(double alpha) {
+  std::vector<BuildOptions> m(4, epo_options(alpha));
+  m[1].spatial_splits = m[3].spatial_splits = true;
+  m[2].presplit_budget = m[3].presplit_budget = 0.3;
+  return m;
+}
+
+TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
+  for (const std::string& kind : builtin_scene_kinds()) {
+    const auto t = scene(kind, 1500);
+    for (const BuildOptions& o : modes(kind == "room" ? 1.0 : 0.5)) {
+      const Bvh bvh = build(t, "epo", o);
+      EXPECT_EQ(validate(bvh, t), std::vector<std::string>{})
+          << kind << " spatial " << o.spatial_splits << " presplit " << o.presplit_budget;
+      const double budget = (o.spatial_splits ? o.spatial_budget : 0) + o.presplit_budget;
+      EXPECT_LE(double(bvh.refs.size()), (1 + budget) * double(t.size())) << kind;
+    }
+  }
+}
+
+TEST(EpoBuilder, SameTreeForAnyThreadCount) {
+  const auto t = scene("room", 40000);
+  for (const BuildOptions& mode : {modes(0.7)[0], modes(0.7)[3]}) {
+    BuildOptions o = mode;
+    o.threads = 1;
+    const Bvh one = build(t, "epo", o);
+    o.threads = 2;
+    EXPECT_TRUE(one == build(t, "epo", o)) << o.spatial_splits;
+  }
+}
+
+TEST(EpoBuilder, SpatialBudgetBoundsTheReferences) {
+  const auto t = scene("tilted", 4000);
+  BuildOptions o = epo_options(0.5);
+  o.spatial_splits = true;
+  o.spatial_budget = 0.0;
+  // No budget, no spatial split: the object-split tree.
+  EXPECT_TRUE(build(t, "epo", o) == build(t, "epo", epo_options(0.5)));
+  o.spatial_budget = 0.05;
+  const Bvh small = build(t, "epo", o);
+  EXPECT_GT(small.refs.size(), t.size());
+  EXPECT_LE(double(small.refs.size()), 1.05 * double(t.size()));
+}
+
+// Two clusters (tessellated unit cubes, 8 units apart) and one large triangle at half height
+// reaching from inside one into the other. Every object split leaves it overlapping: on its own,
+// it lies in the box of both clusters; with one cluster, that side's box reaches into the other.
+// A spatial split between the clusters cuts it, and both sides' boxes stay tight.
+std::vector<Triangle> two_clusters() {
+  std::vector<Triangle> t;
+  auto quad = [&](Vec3f o, Vec3f u, Vec3f v) {
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const Vec3f p = o + u * (0.25f * float(i)) + v * (0.25f * float(j));
+        const Vec3f du = u * 0.25f, dv = v * 0.25f;
+        t.push_back({p, p + du, p + du + dv});
+        t.push_back({p, p + du + dv, p + dv});
+      }
+  };
+  const Vec3f x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  for (float x0 : {0.0f, 9.0f}) {
+    const Vec3f o(x0, 0, 0);
+    quad(o, x, y), quad(o + z, x, y), quad(o, x, z), quad(o + y, x, z), quad(o, y, z),
+        quad(o + x, y, z);
+  }
+  t.push_back({{0.2f, 0.2f, 0.5f}, {9.8f, 0.2f, 0.5f}, {5.0f, 0.8f, 0.5f}});
+  return t;
+}
+
+TEST(EpoBuilder, SpatialSplitsRemoveTheSpanningTrianglesOverlap) {
+  const auto t = two_clusters();
+  const std::uint32_t big = std::uint32_t(t.size() - 1);
+  const double sah_epo = epo(build(t, "sah", epo_options(0)), t).epo;
+  const double object_epo = epo(build(t, "epo", epo_options(0.5)), t).epo;
+  BuildOptions o = epo_options(0.5);
+  o.spatial_splits = true;
+  const Bvh split = build(t, "epo", o);
+  EXPECT_EQ(validate(split, t), std::vector<std::string>{});
+  EXPECT_GT(std::count(split.refs.begin(), split.refs.end(), big), 1);
+  const double split_epo = epo(split, t).epo;
+  EXPECT_GT(sah_epo, 0.1);
+  EXPECT_LT(split_epo, 0.5 * sah_epo);
+  EXPECT_LT(split_epo, 0.5 * object_epo);
+}
+
+// The foreign lists make each node's overlap exact: per node and summed, against the EPO walk of
+// metrics/epo.h, which shares no code with the builder beyond the clipping kernel.
+TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
+  for (const char* kind : {"room", "soup", "tilted"}) {
+    const auto t = scene(kind);
+    EpoBuildStats stats;
+    const Bvh bvh = build_epo(t, epo_options(0.5), stats);
+    const EpoResult exact = epo(bvh, t);
+    ASSERT_EQ(stats.node_area.size(), bvh.nodes.size());
+    for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
+      ASSERT_NEAR(stats.node_area[i], exact.node_area[i], 1e-9 * (1 + exact.node_area[i]))
+          << kind << " node " << i;
+    EXPECT_NEAR(stats.exact_epo, exact.epo, 1e-9 * exact.epo) << kind;
+    EXPECT_GT(exact.epo, 0) << kind;
+    // The estimate is an estimate, but of the right size.
+    EXPECT_GT(stats.estimated_epo, 0.2 * exact.epo) << kind;
+    EXPECT_LT(stats.estimated_epo, 5.0 * exact.epo) << kind;
+  }
+}
+
+// A triangle chopped into slabs: each slab's area against the triangle clipped to the slab's box.
+TEST(EpoSlabs, ChopMatchesClipping) {
+  const Triangle t{{0.1f, 0.0f, 0.0f}, {2.9f, 0.5f, 1.0f}, {1.3f, 2.0f, -0.5f}};
+  const SlabGrid grid(0.0, 3.0, 7);
+  std::vector<double> h(7, 0.0);
+  const Polygon p = to_polygon(t);
+  chop([&]() -> const Polygon& { return p; }, t.area(), 0.1, 2.9, 0, grid,
+       [&](int s, double a) { h[std::size_t(s)] += a; });
+  double sum = 0;
+  for (int s = 0; s < 7; ++s) {
+    const Boxd slab({grid.plane(s), -10, -10}, {grid.plane(s + 1), 10, 10});
+    EXPECT_NEAR(h[std::size_t(s)], clipped_area(t, slab), 1e-12) << s;
+    sum += h[std::size_t(s)];
+  }
+  EXPECT_NEAR(sum, t.area(), 1e-12);
+  // A range of whole slabs is exact; inside a slab the area is taken as uniform.
+  EXPECT_NEAR(slab_range(h, grid, grid.plane(2), grid.plane(5)), h[2] + h[3] + h[4], 1e-12);
+  EXPECT_NEAR(slab_range(h, grid, grid.plane(1) + 0.25 * grid.width, grid.plane(2)), 0.75 * h[1],
+              1e-12);
+  EXPECT_EQ(slab_range(h, grid, 5.0, 6.0), 0.0);
+}
+
+TEST(EpoSlabs, FlatAxisHasOneSlab) {
+  const SlabGrid grid(1.0, 1.0, 8);
+  EXPECT_EQ(grid.slabs, 1);
+  const std::vector<double> h = {2.5};
+  EXPECT_EQ(slab_range(h, grid, 0.0, 1.0), 2.5);
+  EXPECT_EQ(slab_range(h, grid, 1.5, 2.0), 0.0);
+}
+
+TEST(EpoBuilder, RejectsBadBudgets) {
+  const auto t = scene("room", 500);
+  BuildOptions o;
+  o.spatial_budget = -1;
+  EXPECT_THROW(build(t, "epo", o), InputError);
+  o = {};
+  o.presplit_budget = NAN;
+  EXPECT_THROW(build(t, "epo", o), InputError);
+}
+
+}  // namespace
+}  // namespace epobvh

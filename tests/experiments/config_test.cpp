@@ -1,0 +1,192 @@
+// The experiment config: a good file expands into the expected matrix; every bad file is refused
+// with a message that names the file, the line and the key.
+
+#include "epobvh/experiments/config.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "epobvh/core/error.h"
+
+namespace epobvh {
+namespace {
+
+const char* good = R"(# a comment
+[experiment]
+name = "tiny"
+description = "two scenes"
+
+[costs]
+c_t = 2.0
+c_i = 0.5
+
+[[scene]]
+spec = "builtin:room?tris=500&seed=3"
+
+[[scene]]
+name = "mesh"
+spec = "meshes/thing.ply.gz"
+keep_degenerate = true
+
+[[rays]]
+type = "diffuse"
+count = 1000
+seed = 9
+
+[[rays]]
+type = "primary"
+width = 8
+height = 4
+
+[[builder]]
+name = "sah"
+max_leaf = [1, 4]
+bins = [8, 16, 32]
+
+[[builder]]
+name = "median"
+max_leaf = 4
+
+[[builder]]
+name = "sah"
+max_leaf = 4
+bins = 8
+
+[heatmap]
+trees = ["sah max_leaf=4 bins=8", "median max_leaf=4"]
+width = 32
+height = 24
+)";
+
+TEST(ExperimentConfig, ExpandsTheMatrix) {
+  const ExperimentConfig c = parse_config_text(good, "/cfg/exp/tiny.toml");
+  EXPECT_EQ(c.name, "tiny");
+  EXPECT_EQ(c.description, "two scenes");
+  EXPECT_EQ(c.cost.c_t, 2.0);
+  EXPECT_EQ(c.cost.c_i, 0.5);
+
+  ASSERT_EQ(c.scenes.size(), 2u);
+  EXPECT_EQ(c.scenes[0].name, "room");
+  EXPECT_EQ(c.scenes[0].path, "builtin:room?tris=500&seed=3");
+  EXPECT_FALSE(c.scenes[0].load.keep_degenerate);
+  EXPECT_EQ(c.scenes[1].name, "mesh");
+  EXPECT_EQ(c.scenes[1].spec, "meshes/thing.ply.gz");
+  EXPECT_EQ(c.scenes[1].path, "/cfg/exp/meshes/thing.ply.gz");  // relative to the config
+  EXPECT_TRUE(c.scenes[1].load.keep_degenerate);
+
+  ASSERT_EQ(c.rays.size(), 2u);
+  EXPECT_EQ(c.rays[0].type, "diffuse");
+  EXPECT_EQ(c.rays[0].count, 1000u);
+  EXPECT_EQ(c.rays[0].seed, 9u);
+  EXPECT_EQ(c.rays[1].type, "primary");
+  EXPECT_EQ(c.rays[1].count, 32u);
+  EXPECT_EQ(c.rays[1].seed, 1u);
+
+  // sah: 2 leaf sizes x 3 bin counts; median: 1; the last sah tree repeats one of the grid.
+  ASSERT_EQ(c.trees.size(), 7u);
+  const char* labels[] = {"sah max_leaf=1 bins=8",  "sah max_leaf=1 bins=16",
+                          "sah max_leaf=1 bins=32", "sah max_leaf=4 bins=8",
+                          "sah max_leaf=4 bins=16", "sah max_leaf=4 bins=32",
+                          "median max_leaf=4"};
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(c.trees[i].label, labels[i]);
+  EXPECT_EQ(c.trees[4].builder, "sah");
+  EXPECT_EQ(c.trees[4].options.max_leaf, 4);
+  EXPECT_EQ(c.trees[4].options.bins, 16);
+  EXPECT_EQ(c.trees[4].options.cost.c_t, 2.0);  // the builders get the config's costs
+  EXPECT_EQ(c.trees[6].options.bins, BuildOptions{}.bins);
+  EXPECT_NE(c.trees[0].canonical(), c.trees[1].canonical());
+
+  EXPECT_EQ(c.heatmap.width, 32);
+  ASSERT_EQ(c.heatmap.trees.size(), 2u);
+  EXPECT_EQ(c.heatmap.trees[1], "median max_leaf=4");
+}
+
+struct BadCase {
+  const char* what;
+  std::string text;
+  int line;
+  const char* key;  // "" for a syntax error
+};
+
+const std::string scene = "[[scene]]\nspec = \"builtin:room\"\n";       // lines 1-2
+const std::string rays = "[[rays]]\ntype = \"diffuse\"\ncount = 10\n";  // 3 lines
+const std::string sah = "[[builder]]\nname = \"sah\"\n";                // 2 lines
+
+class BadConfig : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadConfig, NamesFileLineAndKey) {
+  const BadCase& c = GetParam();
+  try {
+    parse_config_text(c.text, "dir/bad.toml");
+    FAIL() << c.what << ": accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("dir/bad.toml:" + std::to_string(c.line) + ":"), std::string::npos)
+        << c.what << ": " << msg;
+    if (*c.key) {
+      EXPECT_NE(msg.find(std::string("key '") + c.key + "'"), std::string::npos)
+          << c.what << ": " << msg;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadConfig,
+    ::testing::Values(
+        BadCase{"syntax", scene + "[[rays]\n", 3, ""},
+        BadCase{"unknown top-level key", scene + rays + sah + "bogus = 1\n", 8, "bogus"},
+        BadCase{"unknown builder key", scene + rays + sah + "leaf = 4\n", 8, "leaf"},
+        BadCase{"missing builder name", scene + rays + "[[builder]]\nbins = 8\n", 6, "name"},
+        BadCase{"unknown builder", scene + rays + "[[builder]]\nname = \"bvh9000\"\n", 7, "name"},
+        BadCase{"wrong type", scene + rays + sah + "bins = \"8\"\n", 8, "bins"},
+        BadCase{"fraction for an integer", scene + rays + sah + "bins = [8, 8.5]\n", 8, "bins"},
+        BadCase{"option out of range", scene + rays + sah + "max_leaf = [4,\n 64]\n", 8,
+                "max_leaf"},
+        BadCase{"min_leaf above max_leaf", scene + rays + sah + "max_leaf = 2\nmin_leaf = 3\n", 9,
+                "min_leaf"},
+        BadCase{"empty grid axis", scene + rays + sah + "bins = []\n", 8, "bins"},
+        BadCase{"unknown ray type", scene + "[[rays]]\ntype = \"laser\"\ncount = 5\n" + sah, 4,
+                "type"},
+        BadCase{"missing ray count", scene + "[[rays]]\ntype = \"ao\"\n" + sah, 3, "count"},
+        BadCase{"primary without size", scene + "[[rays]]\ntype = \"primary\"\nwidth = 8\n" + sah,
+                3, "height"},
+        BadCase{"missing scene spec", "[[scene]]\nname = \"x\"\n" + rays + sah, 1, "spec"},
+        BadCase{"duplicate scene", scene + scene + rays + sah, 3, "name"},
+        BadCase{"no scenes", rays + sah, 1, "scene"},
+        BadCase{"scene is not a table array", "scene = \"builtin:room\"\n" + rays + sah, 1,
+                "scene"},
+        BadCase{"bad camera",
+                "[[scene]]\nspec = \"builtin:room\"\ncamera = \"eye=1,2\"\n" + rays + sah, 3,
+                "camera"},
+        BadCase{"negative cost", "[costs]\nc_t = -1\n" + scene + rays + sah, 2, "c_t"},
+        BadCase{"heat map of an unknown tree",
+                scene + rays + sah + "[heatmap]\ntrees = [\"sweep\"]\n", 9, "trees"}));
+
+// The shipped configs parse, and give the fit populations of at least 24 trees per scene.
+TEST(ExperimentConfig, ShippedConfigsParse) {
+  const auto dir = std::filesystem::path(__FILE__).parent_path() / "../../experiments";
+  const ExperimentConfig demo = parse_config((dir / "demo.toml").string());
+  EXPECT_EQ(demo.scenes.size(), 4u);
+  EXPECT_GE(demo.trees.size(), 24u);
+  EXPECT_EQ(demo.rays.size(), 3u);
+  EXPECT_EQ(demo.heatmap.trees.size(), 2u);
+  const ExperimentConfig paper = parse_config((dir / "paper.toml").string());
+  EXPECT_EQ(paper.scenes.size(), 5u);
+  EXPECT_GE(paper.trees.size(), 24u);
+  for (const SceneEntry& s : paper.scenes)
+    EXPECT_NE(s.path.find("shared/scenes/"), std::string::npos) << s.path;
+}
+
+TEST(ExperimentConfig, MissingFileNamesIt) {
+  try {
+    parse_config("/nonexistent/x.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/x.toml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace epobvh

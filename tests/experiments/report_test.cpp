@@ -1,0 +1,106 @@
+// The report of a run: the fit per scene and ray type equals a direct fit_alpha() of the rows, and
+// the script writes the Markdown report, booktabs tables and every plot.
+
+#include "epobvh/experiments/report.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "epobvh/core/error.h"
+#include "epobvh/experiments/config.h"
+#include "epobvh/experiments/run.h"
+#include "epobvh/fit/fit.h"
+#include "test_support.h"
+
+namespace epobvh {
+namespace {
+
+const char* config = R"(
+[[scene]]
+spec = "builtin:spheres?tris=300&seed=1"
+
+[[rays]]
+type = "diffuse"
+count = 300
+
+[[rays]]
+type = "primary"
+width = 10
+height = 8
+
+[[builder]]
+name = "sah"
+max_leaf = [1, 2, 4, 8]
+bins = [4, 16]
+
+[[builder]]
+name = "median"
+max_leaf = [1, 4]
+
+[heatmap]
+trees = ["median max_leaf=4", "sah max_leaf=4 bins=16"]
+width = 16
+height = 12
+)";
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ExperimentReport, FitsEachGroupAndWritesTablesAndPlots) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, pandas, numpy' 2>/dev/null") != 0)
+    GTEST_SKIP() << "Debian's python3-matplotlib / python3-pandas are not installed";
+  test::TempDir dir;
+  const std::string out = dir.file("out");
+  run_experiment(parse_config_text(config, "r.toml"), out, {.threads = 2, .progress = nullptr});
+  const std::string md = write_report(out);
+  EXPECT_EQ(md, out + "/report/report.md");
+
+  // fit.json: one group per ray type, equal to fitting the rows directly.
+  const nlohmann::json rows = nlohmann::json::parse(read(out + "/results.json"));
+  const nlohmann::json fits = nlohmann::json::parse(read(out + "/fit.json"));
+  ASSERT_EQ(fits.size(), 2u);
+  for (const auto& f : fits) {
+    std::vector<FitRow> population;
+    for (const auto& r : rows)
+      if (r["rays"] == f["rays"])
+        population.push_back({r["sah"].get<double>(), r["epo"].get<double>(),
+                              r["m_mean"].get<double>(), 1.0, r["tree"].get<std::string>()});
+    ASSERT_EQ(population.size(), 10u);
+    EXPECT_EQ(f["trees"], 10);
+    const FitResult direct = fit_alpha(population);
+    EXPECT_EQ(f["alpha"].get<double>(), direct.proportional.alpha) << f.dump();
+    EXPECT_EQ(f["k"].get<double>(), direct.proportional.k);
+  }
+
+  const std::string report = read(md);
+  EXPECT_NE(report.find("## spheres"), std::string::npos);
+  EXPECT_NE(report.find("| median | max_leaf=4 |"), std::string::npos);
+  const std::string tex = read(out + "/report/tables/trees_spheres.tex");
+  EXPECT_NE(tex.find("\\toprule"), std::string::npos);
+  EXPECT_NE(tex.find("\\bottomrule"), std::string::npos);
+  EXPECT_NE(read(out + "/report/tables/fit.tex").find("\\midrule"), std::string::npos);
+  for (const char* plot :
+       {"alpha", "predicted_spheres", "sah_epo_spheres", "pareto_spheres", "heatmap_spheres"}) {
+    const std::string png = out + "/report/plots/" + plot + ".png";
+    EXPECT_TRUE(std::filesystem::exists(png)) << png;
+    EXPECT_EQ(read(png).substr(1, 3), "PNG") << png;
+    EXPECT_NE(report.find(std::string("plots/") + plot + ".png"), std::string::npos) << plot;
+  }
+}
+
+TEST(ExperimentReport, RefusesAFolderWithoutResults) {
+  test::TempDir dir;
+  EXPECT_THROW(write_report(dir.file("nothing")), InputError);
+}
+
+}  // namespace
+}  // namespace epobvh

@@ -6,7 +6,8 @@
 //   bench_epo_builder [--threads N] [--rays N] [--config NAME]... [SCENE...]
 //
 // A config is a builder name, or epo:KEY=VALUE,... with keys alpha, spatial (0/1), presplit
-// (budget), budget (spatial budget), weight (depth/plain). Default configs: sah, sweep,
+// (budget), priority (overlap/area), budget (spatial budget), overlap (spatial overlap
+// threshold), weight (depth/plain). Default configs: sah, sweep,
 // embree-medium, embree-high and epo at alpha 0.25, 0.5, 0.75. Default scenes: builtin:room.
 
 #include <fmt/format.h>
@@ -77,6 +78,8 @@ std::string configure(const std::string& config, BuildOptions& o) {
       o.spatial_budget = std::stod(v);
     else if (k == "overlap")
       o.spatial_overlap_threshold = std::stod(v);
+    else if (k == "priority")
+      o.presplit_by_overlap = v != "area";
     else if (k == "weight")
       o.epo_depth_weight = v != "plain";
     else

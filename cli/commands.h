@@ -11,5 +11,7 @@ void add_info_command(CLI::App& app);
 void add_metrics_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_trace_command(CLI::App& app);
+void add_fit_command(CLI::App& app);
+void add_experiment_command(CLI::App& app);
 
 }  // namespace epobvh::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   epobvh::cli::add_metrics_command(app);
   epobvh::cli::add_trace_command(app);
   epobvh::cli::add_compare_command(app);
+  epobvh::cli::add_fit_command(app);
+  epobvh::cli::add_experiment_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The main job of the README: set up, build, and run the demo on the built-in scenes.
+# The main job of the README: set up, build, run the demo experiment on the built-in scenes
+# (experiments/demo.toml: every builder at several parameters, SAH, exact EPO, measured traversal
+# cost of three ray types, alpha fitted per scene) and write its report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 out=out/demo
-mkdir -p "$out"
-scenes=(builtin:room builtin:spheres builtin:slivers builtin:soup builtin:foliage builtin:tilted)
-build/release/bin/epobvh compare "${scenes[@]}" --json "$out/compare.json" | tee "$out/compare.md"
-echo "demo: the table is in $out/compare.md, the rows in $out/compare.json"
+build/release/bin/epobvh experiment run experiments/demo.toml --out "$out"
+build/release/bin/epobvh experiment report "$out"
+echo "demo: the report is in $out/report/report.md (tables, LaTeX tables and plots beside it)"

@@ -73,19 +73,32 @@ std::vector<double> presplit_priorities(const std::vector<Triangle>& tris,
 std::vector<Reference> presplit(const std::vector<Triangle>& tris, double budget,
                                 PresplitPriority priority) {
   const std::vector<double> p = presplit_priorities(tris, priority);
-  double total = 0;
-  for (double x : p) total += x;
   const double extra = std::floor(budget * double(tris.size()));
-  // Pieces in proportion to priority (Karras & Aila's allocation, without their search for the
-  // scale that spends the budget exactly: flooring keeps the total within it). At most 16 pieces
-  // per triangle, so that one huge triangle does not take the whole budget.
-  constexpr int kMaxPieces = 16;
+  // Karras & Aila's allocation: triangle i gets floor(beta * p_i) extra pieces, with the largest
+  // beta whose total stays within the budget (bisection). At most 16 pieces per triangle, so that
+  // one huge triangle does not take the whole budget.
+  constexpr double kMaxExtra = 15;
+  auto extra_of = [&](double beta, std::size_t i) {
+    return tris[i].area() > 0 ? std::min(kMaxExtra, std::floor(beta * p[i])) : 0.0;
+  };
+  auto spent = [&](double beta) {
+    double s = 0;
+    for (std::size_t i = 0; i < tris.size(); ++i) s += extra_of(beta, i);
+    return s;
+  };
+  double top = 0;
+  for (double x : p) top = std::max(top, x);
+  double lo = 0, hi = top > 0 ? (kMaxExtra + 1) / top : 0;
+  while (hi > 0 && spent(hi) <= extra && hi < 1e300) hi *= 2;  // every triangle at the cap
+  for (int it = 0; it < 60 && hi > 0; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (spent(mid) <= extra ? lo : hi) = mid;
+  }
   std::vector<Reference> out;
   out.reserve(tris.size() + std::size_t(extra));
   for (std::size_t i = 0; i < tris.size(); ++i) {
-    const double share = total > 0 ? std::floor(extra * p[i] / total) : 0.0;
-    const int pieces = 1 + int(std::min(share, double(kMaxPieces - 1)));
-    if (tris[i].area() > 0 && pieces > 1)
+    const int pieces = 1 + int(extra_of(lo, i));
+    if (pieces > 1)
       cut(tris[i], std::uint32_t(i), pieces, out);
     else
       out.push_back({tris[i].bounds(), std::uint32_t(i)});

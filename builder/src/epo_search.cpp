@@ -199,9 +199,11 @@ void EpoSearch::find_spatial(const NodeInfo& node, const EpoCost& cost, const Ep
         c.right_overlap = estimate(*foreign, grid, c.right);
       }
       const double s = cost.split_cost(node, state, c);
-      if (!best || s < best->cost)
-        best = Split{BinMapping(node, 1), axis, 0,         s, c.left_overlap,
-                     c.right_overlap,     true, g.plane(i)};
+      if (!best || s < best->cost) {
+        best = Split{BinMapping(node, 1), axis, 0, s, c.left_overlap, c.right_overlap};
+        best->spatial_split = true;
+        best->pos = g.plane(i);
+      }
     }
   }
 }

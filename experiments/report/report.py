@@ -75,9 +75,13 @@ LATEX_ESCAPES = {"&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{"
                  "}": r"\}", "~": r"\textasciitilde{}", "^": r"\^{}", "\\": r"\textbackslash{}"}
 
 
+# The non-ASCII symbols of the headers, as math, so that pdflatex needs no Unicode setup.
+LATEX_SYMBOLS = {"±": r"$\pm$", "α": r"$\alpha$", "ρ": r"$\rho$", "Δ": r"$\Delta$",
+                 "²": r"$^2$", "−": "-", "≈": r"$\approx$"}
+
+
 def latex_escape(s):
-    s = "".join(LATEX_ESCAPES.get(c, c) for c in s)
-    return s.replace("±", r"$\pm$")
+    return "".join(LATEX_ESCAPES.get(c, LATEX_SYMBOLS.get(c, c)) for c in s)
 
 
 def latex_table(header, rows, caption, label, align=None):
@@ -180,7 +184,7 @@ def legend_below(fig, axes):
         for h, l in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(l, h)
     if handles:
-        fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=min(6, len(handles)),
+        fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=min(8, len(handles)),
                    frameon=False, fontsize="small")
 
 

@@ -25,25 +25,31 @@ enum class Kind { integer, number, boolean };
 
 struct Param {
   std::string_view key;
+  std::string_view flag;  // the CLI flag, which check() names in its messages
   Kind kind;
   std::function<void(BuildOptions&, double)> set;  // booleans arrive as 0 or 1
 };
 
 const std::vector<Param>& params() {
   static const std::vector<Param> p = {
-      {"max_leaf", Kind::integer, [](BuildOptions& o, double v) { o.max_leaf = int(v); }},
-      {"min_leaf", Kind::integer, [](BuildOptions& o, double v) { o.min_leaf = int(v); }},
-      {"bins", Kind::integer, [](BuildOptions& o, double v) { o.bins = int(v); }},
-      {"alpha", Kind::number, [](BuildOptions& o, double v) { o.alpha = v; }},
-      {"spatial_splits", Kind::boolean,
+      {"max_leaf", "--max-leaf", Kind::integer,
+       [](BuildOptions& o, double v) { o.max_leaf = int(v); }},
+      {"min_leaf", "--min-leaf", Kind::integer,
+       [](BuildOptions& o, double v) { o.min_leaf = int(v); }},
+      {"bins", "--bins", Kind::integer, [](BuildOptions& o, double v) { o.bins = int(v); }},
+      {"alpha", "--alpha", Kind::number, [](BuildOptions& o, double v) { o.alpha = v; }},
+      {"spatial_splits", "--spatial-splits", Kind::boolean,
        [](BuildOptions& o, double v) { o.spatial_splits = v != 0; }},
-      {"spatial_budget", Kind::number, [](BuildOptions& o, double v) { o.spatial_budget = v; }},
-      {"spatial_overlap", Kind::number,
+      {"spatial_budget", "--spatial-budget", Kind::number,
+       [](BuildOptions& o, double v) { o.spatial_budget = v; }},
+      {"spatial_overlap", "--spatial-overlap", Kind::number,
        [](BuildOptions& o, double v) { o.spatial_overlap_threshold = v; }},
-      {"presplit_budget", Kind::number, [](BuildOptions& o, double v) { o.presplit_budget = v; }},
-      {"epo_depth_weight", Kind::boolean,
+      {"presplit_budget", "--presplit", Kind::number,
+       [](BuildOptions& o, double v) { o.presplit_budget = v; }},
+      {"epo_depth_weight", "--epo-weight", Kind::boolean,
        [](BuildOptions& o, double v) { o.epo_depth_weight = v != 0; }},
-      {"seed", Kind::integer, [](BuildOptions& o, double v) { o.seed = std::uint64_t(v); }},
+      {"seed", "--seed", Kind::integer,
+       [](BuildOptions& o, double v) { o.seed = std::uint64_t(v); }},
   };
   return p;
 }
@@ -80,7 +86,12 @@ class Reader {
   }
 
   double value(const toml::node* n, std::string_view key, Kind kind) const {
-    if (kind != Kind::boolean) return number(n, key, kind == Kind::integer);
+    if (kind == Kind::number) return number(n, key, false);
+    if (kind == Kind::integer) {
+      const double v = number(n, key, true);
+      if (v < 0) fail(n, key, "must be >= 0");
+      return v;
+    }
     if (!n->is_boolean()) fail(n, key, "must be true or false");
     return n->as_boolean()->get() ? 1 : 0;
   }
@@ -115,8 +126,6 @@ class Reader {
       fail(&v, k.str(), fmt::format("unknown; valid keys here: {}", list));
     }
   }
-
-  const toml::table& table() const { return table_; }
 
  private:
   std::string file_;
@@ -255,11 +264,8 @@ void read_builder(const std::string& file, const toml::table& t, std::size_t i,
       // check() names the CLI flag (--max-leaf); point at the config key that set it.
       const std::string msg = e.what();
       std::string key = "name";
-      for (const Param& p : params()) {
-        std::string flag = "--" + std::string(p.key);
-        std::replace(flag.begin(), flag.end(), '_', '-');
-        if (msg.find(flag + " ") != std::string::npos && r.get(p.key)) key = p.key;
-      }
+      for (const Param& p : params())
+        if (msg.find(std::string(p.flag) + " ") != std::string::npos && r.get(p.key)) key = p.key;
       r.fail(r.get(key), key, fmt::format("tree '{}': {}", s.label, msg));
     }
     trees.push_back(std::move(s));

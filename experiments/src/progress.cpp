@@ -7,6 +7,18 @@
 
 namespace epobvh {
 
+namespace {
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s)) return "?";
+  const long t = std::lround(s);
+  if (t < 60) return fmt::format("{}s", t);
+  if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60);
+}
+
+}  // namespace
+
 Progress::Progress(std::FILE* out, std::size_t total, std::size_t skipped)
     : out_(out),
       terminal_(out && ::isatty(::fileno(out))),
@@ -20,14 +32,6 @@ Progress::Progress(std::FILE* out, std::size_t total, std::size_t skipped)
 
 Progress::~Progress() {
   if (out_ && bar_shown_) fmt::print(out_, "\n");
-}
-
-std::string Progress::format_duration(double s) {
-  if (!std::isfinite(s)) return "?";
-  const long t = std::lround(s);
-  if (t < 60) return fmt::format("{}s", t);
-  if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60);
 }
 
 std::string Progress::eta() const {

@@ -101,8 +101,7 @@ double number(const std::vector<std::string>& fields, std::size_t column, const 
 
 }  // namespace
 
-std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
-                                      const std::string& rays) {
+std::vector<FitGroup> read_fit_groups_csv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the fit input", path));
   std::string line;
@@ -113,8 +112,8 @@ std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string
                     epo_c = *c.find("epo"), m_c = *c.find("m_mean");
   const std::optional<std::size_t> weight_c = c.find("weight"), tree_c = c.find("tree");
 
-  std::vector<FitRow> rows;
-  std::set<std::string> scenes, ray_types;
+  std::vector<FitGroup> groups;
+  std::map<std::pair<std::string, std::string>, std::size_t> group_of;
   for (std::size_t number_of_line = 2; std::getline(in, line); ++number_of_line) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty()) continue;
@@ -122,22 +121,32 @@ std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string
     const std::vector<std::string> f = split_record(line, where);
     if (f.size() != c.count)
       throw InputError(fmt::format("{}: {} fields, the header has {}", where, f.size(), c.count));
-    scenes.insert(f[scene_c]);
-    ray_types.insert(f[rays_c]);
-    if (f[scene_c] != scene || f[rays_c] != rays) continue;
     FitRow r;
     r.sah = number(f, sah_c, "sah", where);
     r.epo = number(f, epo_c, "epo", where);
     r.m = number(f, m_c, "m_mean", where);
     if (weight_c) r.weight = number(f, *weight_c, "weight", where);
     r.label = tree_c ? f[*tree_c] : where;
-    rows.push_back(std::move(r));
+    const auto [it, added] = group_of.try_emplace({f[scene_c], f[rays_c]}, groups.size());
+    if (added) groups.push_back({f[scene_c], f[rays_c], {}});
+    groups[it->second].rows.push_back(std::move(r));
   }
-  if (rows.empty())
-    throw InputError(fmt::format("{}: no row has scene '{}' and rays '{}' (scenes: {}; rays: {})",
-                                 path, scene, rays, fmt::join(scenes, ", "),
-                                 fmt::join(ray_types, ", ")));
-  return rows;
+  if (groups.empty()) throw InputError(fmt::format("{}: no rows after the header", path));
+  return groups;
+}
+
+std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
+                                      const std::string& rays) {
+  std::vector<FitGroup> groups = read_fit_groups_csv(path);
+  std::set<std::string> scenes, ray_types;
+  for (FitGroup& g : groups) {
+    if (g.scene == scene && g.rays == rays) return std::move(g.rows);
+    scenes.insert(g.scene);
+    ray_types.insert(g.rays);
+  }
+  throw InputError(fmt::format("{}: no row has scene '{}' and rays '{}' (scenes: {}; rays: {})",
+                               path, scene, rays, fmt::join(scenes, ", "),
+                               fmt::join(ray_types, ", ")));
 }
 
 }  // namespace epobvh

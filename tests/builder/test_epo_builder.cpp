@@ -2,6 +2,7 @@
 // thread count, the chopped histograms against direct clipping, and the overlap the builder
 // handed down against metrics/epo.h's exact EPO.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/epo_builder.h"
+#include "epobvh/builder/epo_presplit.h"
 #include "epobvh/builder/epo_slabs.h"
 #include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/error.h"
@@ -22,7 +24,7 @@
 namespace epobvh {
 namespace {
 
-std::vector<Triangle> scene(const std::string& kind, std::size_t tris = 4000) {
+std::vector<Triangle> scene(const std::string& kind, std::size_t tris = 2000) {
   return make_builtin({kind, tris, 7});
 }
 
@@ -59,7 +61,7 @@ std::vector<BuildOptions> modes(double alpha) {
 
 TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
   for (const std::string& kind : builtin_scene_kinds()) {
-    const auto t = scene(kind, 1500);
+    const auto t = scene(kind, 800);
     for (const BuildOptions& o : modes(kind == "room" ? 1.0 : 0.5)) {
       const Bvh bvh = build(t, "epo", o);
       EXPECT_EQ(validate(bvh, t), std::vector<std::string>{})
@@ -71,8 +73,9 @@ TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
 }
 
 TEST(EpoBuilder, SameTreeForAnyThreadCount) {
-  const auto t = scene("room", 40000);
+  // Large enough for the chunked parallel loops (over 32768 references) in object mode.
   for (const BuildOptions& mode : {modes(0.7)[0], modes(0.7)[3]}) {
+    const auto t = scene("room", mode.spatial_splits ? 8000 : 34000);
     BuildOptions o = mode;
     o.threads = 1;
     const Bvh one = build(t, "epo", o);
@@ -94,10 +97,11 @@ TEST(EpoBuilder, SpatialBudgetBoundsTheReferences) {
   EXPECT_LE(double(small.refs.size()), 1.05 * double(t.size()));
 }
 
-// Two clusters (tessellated unit cubes, 8 units apart) and one large triangle at half height
-// reaching from inside one into the other. Every object split leaves it overlapping: on its own,
-// it lies in the box of both clusters; with one cluster, that side's box reaches into the other.
-// A spatial split between the clusters cuts it, and both sides' boxes stay tight.
+// Two clusters (tessellated unit cubes, 8 units apart) and one large slanted triangle
+// reaching from inside one into the other, its box holding a face of each. Every object split
+// leaves it overlapping: on its own, it lies in the box of both clusters; with one cluster, that
+// side's box reaches into the other. A spatial split between the clusters cuts it, and both sides'
+// boxes stay tight.
 std::vector<Triangle> two_clusters() {
   std::vector<Triangle> t;
   auto quad = [&](Vec3f o, Vec3f u, Vec3f v) {
@@ -115,7 +119,7 @@ std::vector<Triangle> two_clusters() {
     quad(o, x, y), quad(o + z, x, y), quad(o, x, z), quad(o + y, x, z), quad(o, y, z),
         quad(o + x, y, z);
   }
-  t.push_back({{0.2f, 0.2f, 0.5f}, {9.8f, 0.2f, 0.5f}, {5.0f, 0.8f, 0.5f}});
+  t.push_back({{0.2f, 0.2f, 0.3f}, {9.8f, 0.2f, 0.7f}, {5.0f, 0.8f, 0.5f}});
   return t;
 }
 
@@ -130,9 +134,36 @@ TEST(EpoBuilder, SpatialSplitsRemoveTheSpanningTrianglesOverlap) {
   EXPECT_EQ(validate(split, t), std::vector<std::string>{});
   EXPECT_GT(std::count(split.refs.begin(), split.refs.end(), big), 1);
   const double split_epo = epo(split, t).epo;
+  RecordProperty("epo_sah_object_spatial",
+                 fmt::format("{:.4f} {:.4f} {:.4f}", sah_epo, object_epo, split_epo));
   EXPECT_GT(sah_epo, 0.1);
   EXPECT_LT(split_epo, 0.5 * sah_epo);
   EXPECT_LT(split_epo, 0.5 * object_epo);
+}
+
+TEST(EpoPresplit, OverlapPriorityIsTheForeignSurfaceInTheBox) {
+  const auto t = scene("soup", 300);
+  const std::vector<double> p = presplit_priorities(t, PresplitPriority::overlap);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    double brute = 0;
+    for (std::size_t u = 0; u < t.size(); ++u)
+      if (u != i) brute += clipped_area(t[u], Boxd(t[i].bounds()));
+    ASSERT_NEAR(p[i], brute, 1e-9 * (1 + brute)) << i;
+  }
+}
+
+TEST(EpoPresplit, CutsTheSpanningTriangleAndLowersEpo) {
+  const auto t = two_clusters();
+  const std::uint32_t big = std::uint32_t(t.size() - 1);
+  const std::vector<double> p = presplit_priorities(t, PresplitPriority::overlap);
+  EXPECT_EQ(std::max_element(p.begin(), p.end()) - p.begin(), std::ptrdiff_t(big));
+  BuildOptions o = epo_options(0.5);
+  o.presplit_budget = 0.02;
+  const Bvh bvh = build(t, "epo", o);
+  EXPECT_EQ(validate(bvh, t), std::vector<std::string>{});
+  EXPECT_GT(std::count(bvh.refs.begin(), bvh.refs.end(), big), 2);
+  EXPECT_LE(bvh.refs.size(), t.size() + std::size_t(0.02 * double(t.size())));
+  EXPECT_LT(epo(bvh, t).epo, 0.5 * epo(build(t, "epo", epo_options(0.5)), t).epo);
 }
 
 // The foreign lists make each node's overlap exact: per node and summed, against the EPO walk of

@@ -97,6 +97,9 @@ TEST(ExperimentConfig, ExpandsTheMatrix) {
   EXPECT_EQ(c.trees[4].options.cost.c_t, 2.0);  // the builders get the config's costs
   EXPECT_EQ(c.trees[6].options.bins, BuildOptions{}.bins);
   EXPECT_NE(c.trees[0].canonical(), c.trees[1].canonical());
+  // Every grid parameter is part of the canonical form that keys the cells.
+  for (const std::string& p : grid_parameters())
+    EXPECT_NE(c.trees[0].canonical().find(p + "="), std::string::npos) << p;
 
   EXPECT_EQ(c.heatmap.width, 32);
   ASSERT_EQ(c.heatmap.trees.size(), 2u);
@@ -146,6 +149,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "max_leaf"},
         BadCase{"min_leaf above max_leaf", scene + rays + sah + "max_leaf = 2\nmin_leaf = 3\n", 9,
                 "min_leaf"},
+        BadCase{"budget out of range",
+                scene + rays +
+                    "[[builder]]\nname = \"epo\"\nalpha = 0.5\npresplit_budget = [0.5, 5.0]\n",
+                9, "presplit_budget"},
+        BadCase{"negative seed", scene + rays + sah + "seed = [1, -2]\n", 8, "seed"},
+        BadCase{"number for a flag", scene + rays + sah + "spatial_splits = 1\n", 8,
+                "spatial_splits"},
         BadCase{"empty grid axis", scene + rays + sah + "bins = []\n", 8, "bins"},
         BadCase{"unknown ray type", scene + "[[rays]]\ntype = \"laser\"\ncount = 5\n" + sah, 4,
                 "type"},

@@ -22,8 +22,6 @@ class Progress {
   // The final line: cells computed, skipped, the total time.
   void finish();
 
-  static std::string format_duration(double seconds);
-
  private:
   std::string eta() const;
 

@@ -9,6 +9,16 @@
 
 namespace epobvh {
 
+// The rows of one (scene, ray type) pair: the population one fit is made from.
+struct FitGroup {
+  std::string scene, rays;
+  std::vector<FitRow> rows;
+};
+
+// Every row, grouped by (scene, rays) in the order the groups first appear. Throws InputError
+// naming the file, the line and the column of the first problem.
+std::vector<FitGroup> read_fit_groups_csv(const std::string& path);
+
 // The rows whose `scene` and `rays` columns equal the given values, in file order. Throws
 // InputError naming the file, the line and the column of the first problem, and when no row
 // matches (listing the scenes and ray types present).

@@ -1,0 +1,57 @@
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "epobvh/experiments/report.h"
+#include "epobvh/experiments/run.h"
+
+namespace epobvh::cli {
+
+namespace {
+
+void add_run(CLI::App& parent) {
+  struct Args {
+    std::string config, out;
+    int threads = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = parent.add_subcommand(
+      "run", "run every cell (scene x tree x ray set) of a TOML config; finished cells are kept "
+             "and skipped by a re-run (docs/experiments.md)");
+  cmd->add_option("CONFIG", args->config, "the experiment's TOML file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "results folder (default: out/<config name>)");
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
+      ->capture_default_str();
+  cmd->callback([args] {
+    const std::string out = args->out.empty() ? default_out_dir(args->config) : args->out;
+    RunOptions o;
+    o.threads = args->threads;
+    const RunSummary s = run_experiment(args->config, out, o);
+    fmt::print("{} cells ({} computed, {} kept from earlier runs), {} rows in {:.1f} s\n", s.cells,
+               s.computed, s.skipped, s.rows, s.seconds);
+    fmt::print("results: {}\n         {}\n", s.results_csv, s.results_json);
+  });
+}
+
+void add_report(CLI::App& parent) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* cmd = parent.add_subcommand(
+      "report", "fit alpha per scene and ray type and write the Markdown report, LaTeX tables "
+                "and plots of a results folder");
+  cmd->add_option("RESULTS_DIR", *dir, "the folder `experiment run` wrote")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->callback([dir] { fmt::print("report: {}\n", write_report(*dir)); });
+}
+
+}  // namespace
+
+void add_experiment_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("experiment", "batch experiments: run a config, report on it");
+  cmd->require_subcommand(1);
+  add_run(*cmd);
+  add_report(*cmd);
+}
+
+}  // namespace epobvh::cli

@@ -1,0 +1,121 @@
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "commands.h"
+#include "epobvh/core/error.h"
+#include "epobvh/fit/fit.h"
+#include "epobvh/fit/fit_csv.h"
+#include "json.h"
+
+namespace epobvh::cli {
+
+namespace {
+
+// NaN and infinities are written as null (docs/fit.md).
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+nlohmann::json to_json(const Correlation& c) {
+  return {{"pearson", num(c.pearson)}, {"spearman", num(c.spearman)}};
+}
+
+nlohmann::json to_json(const ModelFit& m) {
+  return {{"parameters", m.parameters},
+          {"alpha", num(m.alpha)},
+          {"alpha_se", num(m.alpha_se)},
+          {"alpha_at_bound", m.alpha_at_bound},
+          {"k", num(m.k)},
+          {"k_se", num(m.k_se)},
+          {"k_at_bound", m.k_at_bound},
+          {"c0", num(m.c0)},
+          {"c0_se", num(m.c0_se)},
+          {"loss_scale", num(m.loss_scale)},
+          {"ssr", num(m.ssr)},
+          {"sigma", num(m.sigma)},
+          {"r2", num(m.r2)},
+          {"adjusted_r2", num(m.adjusted_r2)},
+          {"aicc", num(m.aicc)},
+          {"bic", num(m.bic)},
+          {"predictor", to_json(m.predictor)},
+          {"loo",
+           {{"rmse", num(m.loo_rmse)},
+            {"mean_relative_error", num(m.loo_mean_relative_error)},
+            {"note", m.loo_note}}}};
+}
+
+nlohmann::json to_json(const FitResult& f) {
+  nlohmann::json j = {{"rows", f.rows},
+                      {"loss", to_string(f.loss)},
+                      {"correlation", {{"sah", to_json(f.sah)}, {"epo", to_json(f.epo)}}},
+                      {"proportional", to_json(f.proportional)},
+                      {"intercept", nullptr},
+                      {"comparison", nullptr}};
+  if (f.has_intercept_model) {
+    j["intercept"] = to_json(f.intercept);
+    j["comparison"] = {{"delta_aicc", num(f.delta_aicc)},
+                       {"intercept_preferred", f.intercept_preferred},
+                       {"preference", f.preference}};
+  }
+  return j;
+}
+
+FitLoss parse_loss(const std::string& s) {
+  for (FitLoss l : {FitLoss::none, FitLoss::huber, FitLoss::cauchy})
+    if (s == to_string(l)) return l;
+  throw InputError(fmt::format("--loss {}: must be none, huber or cauchy", s));
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app) {
+  struct Args {
+    std::string csv, scene, rays, loss = "none", json;
+    double loss_scale = 0;
+    bool no_intercept = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit", "fit m = k ((1 - alpha) SAH + alpha EPO) (and with an intercept) with Ceres, per "
+             "scene and ray type, from experiment results (docs/fit.md)");
+  cmd->add_option("RESULTS", args->csv, "a results.csv of `epobvh experiment run`")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--scene", args->scene, "only this scene (default: every scene)");
+  cmd->add_option("--rays", args->rays, "only this ray type: diffuse, primary, ao (default: all)");
+  cmd->add_option("--loss", args->loss, "none, huber or cauchy")->capture_default_str();
+  cmd->add_option("--loss-scale", args->loss_scale, "the robust loss's scale (0: automatic)")
+      ->capture_default_str();
+  cmd->add_flag("--no-intercept", args->no_intercept, "fit only m = k p");
+  cmd->add_option("--json", args->json, "also write the fits as JSON");
+  cmd->callback([args] {
+    FitOptions o;
+    o.loss = parse_loss(args->loss);
+    o.loss_scale = args->loss_scale;
+    o.with_intercept = !args->no_intercept;
+    nlohmann::json fits = nlohmann::json::array();
+    std::size_t fitted = 0;
+    for (const FitGroup& g : read_fit_groups_csv(args->csv)) {
+      if ((!args->scene.empty() && g.scene != args->scene) ||
+          (!args->rays.empty() && g.rays != args->rays))
+        continue;
+      ++fitted;
+      fmt::print("## {} / {} ({} trees)\n", g.scene, g.rays, g.rows.size());
+      try {
+        const FitResult f = fit_alpha(g.rows, o);
+        fmt::print("{}\n", fit_report_text(f));
+        fits.push_back({{"scene", g.scene}, {"rays", g.rays}, {"fit", to_json(f)}});
+      } catch (const InputError& e) {
+        // One population that cannot be fitted does not hide the others' fits.
+        fmt::print("cannot fit: {}\n\n", e.what());
+        fits.push_back({{"scene", g.scene}, {"rays", g.rays}, {"error", e.what()}});
+      }
+    }
+    if (fitted == 0)
+      throw InputError(fmt::format("{}: no rows for scene '{}' and rays '{}'", args->csv,
+                                   args->scene.empty() ? "*" : args->scene,
+                                   args->rays.empty() ? "*" : args->rays));
+    if (!args->json.empty()) write_json(args->json, fits);
+  });
+}
+
+}  // namespace epobvh::cli

@@ -1,0 +1,59 @@
+// `trace` writes a side-by-side heat map of two trees; the PNG is decoded with stb_image.
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#include <stb_image.h>
+
+#include <memory>
+#include <set>
+
+#include "cli_run.h"
+#include "epobvh/metrics/heatmap.h"
+
+namespace epobvh::test {
+namespace {
+
+TEST(CliTrace, HeatmapOfTwoTreesIsAPngOfTheLayoutsSize) {
+  TempDir dir;
+  const std::string png = dir.file("out.png");
+  const CliResult r = run_cli(dir, {"trace", kRoom, "--builder", "sah", "--rays", "primary:64x48",
+                                    "--heatmap", png, "--compare-builder", "median"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(r.out.find(png), std::string::npos) << r.out;
+
+  const std::string bytes = read_text(png);
+  ASSERT_GE(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+
+  int w = 0, h = 0, channels = 0;
+  const std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
+      stbi_load(png.c_str(), &w, &h, &channels, 3), &stbi_image_free);
+  ASSERT_TRUE(pixels) << stbi_failure_reason();
+  // Two 64x48 panels side by side: the layout's own rule for the image size.
+  const HeatmapLayout l = heatmap_layout();
+  EXPECT_GE(w, int(l.panel_x(1, 64) + 64));
+  EXPECT_EQ(h, int(l.panel_y() + 48 + l.margin));
+
+  // Both panels show a real image (costs vary across pixels), not a flat fill.
+  for (std::size_t panel = 0; panel < 2; ++panel) {
+    std::set<int> colours;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const stbi_uc* p =
+            pixels.get() + (std::size_t(l.panel_y() + y) * w + l.panel_x(panel, 64) + x) * 3;
+        colours.insert(p[0] << 16 | p[1] << 8 | p[2]);
+      }
+    EXPECT_GT(colours.size(), 4u) << "panel " << panel;
+  }
+}
+
+TEST(CliTrace, HeatmapWithoutPrimaryRaysIsRejected) {
+  TempDir dir;
+  const CliResult r = run_cli(dir, {"trace", kRoom, "--builder", "sah", "--rays", "diffuse:100",
+                                    "--heatmap", dir.file("x.png")});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("--heatmap"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace epobvh::test

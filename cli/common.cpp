@@ -23,6 +23,29 @@ void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* al
   else
     cmd.add_option("--alpha", o.alpha, "EPO weight of the epo builder's split cost")
         ->capture_default_str();
+  cmd.add_flag("--spatial-splits", o.spatial_splits, "epo: EPO-aware spatial splits (SBVH)");
+  cmd.add_option("--spatial-budget", o.spatial_budget,
+                 "epo: extra references from spatial splits, as a fraction of the triangles")
+      ->capture_default_str();
+  cmd.add_option("--spatial-overlap", o.spatial_overlap_threshold,
+                 "epo: try spatial splits where the children overlap more than this fraction of "
+                 "A(root)")
+      ->capture_default_str();
+  cmd.add_option("--presplit", o.presplit_budget,
+                 "epo: pre-split triangles up to this many extra references (fraction of the "
+                 "triangles)")
+      ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--presplit-priority",
+         [&o](const std::string& s) { o.presplit_by_overlap = s == "overlap"; },
+         "epo: which triangles to pre-split first: overlap (foreign surface) or area")
+      ->check(CLI::IsMember({"overlap", "area"}))
+      ->default_str("overlap");
+  cmd.add_option_function<std::string>(
+         "--epo-weight", [&o](const std::string& s) { o.epo_depth_weight = s == "depth"; },
+         "epo: weight of a child's overlap: depth (depth-aware) or plain (c_i |X|)")
+      ->check(CLI::IsMember({"depth", "plain"}))
+      ->default_str("depth");
   cmd.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
   cmd.add_option("--seed", o.seed, "seed of everything random")->capture_default_str();
 }
@@ -49,8 +72,17 @@ Scene load(const std::string& spec, const LoadOptions& o) {
 }
 
 std::string describe(const std::string& builder, const BuildOptions& o) {
-  return fmt::format("{} max_leaf={} min_leaf={} bins={} c_t={} c_i={} alpha={}", builder,
-                     o.max_leaf, o.min_leaf, o.bins, o.cost.c_t, o.cost.c_i, o.alpha);
+  std::string s = fmt::format("{} max_leaf={} min_leaf={} bins={} c_t={} c_i={}", builder,
+                              o.max_leaf, o.min_leaf, o.bins, o.cost.c_t, o.cost.c_i);
+  if (builder != "epo") return s;
+  s += fmt::format(" alpha={} weight={}", o.alpha, o.epo_depth_weight ? "depth" : "plain");
+  if (o.spatial_splits)
+    s += fmt::format(" spatial_budget={} spatial_overlap={}", o.spatial_budget,
+                     o.spatial_overlap_threshold);
+  if (o.presplit_budget > 0)
+    s += fmt::format(" presplit={} priority={}", o.presplit_budget,
+                     o.presplit_by_overlap ? "overlap" : "area");
+  return s;
 }
 
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,

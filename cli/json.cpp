@@ -26,9 +26,20 @@ nlohmann::json to_json(const Scene& scene, const SceneSummary& s) {
 }
 
 nlohmann::json to_json(const BuildOptions& o) {
-  return {{"max_leaf", o.max_leaf}, {"min_leaf", o.min_leaf}, {"bins", o.bins},
-          {"c_t", o.cost.c_t},      {"c_i", o.cost.c_i},      {"alpha", o.alpha},
-          {"threads", o.threads},   {"seed", o.seed}};
+  return {{"max_leaf", o.max_leaf},
+          {"min_leaf", o.min_leaf},
+          {"bins", o.bins},
+          {"c_t", o.cost.c_t},
+          {"c_i", o.cost.c_i},
+          {"alpha", o.alpha},
+          {"spatial_splits", o.spatial_splits},
+          {"spatial_budget", o.spatial_budget},
+          {"spatial_overlap", o.spatial_overlap_threshold},
+          {"presplit_budget", o.presplit_budget},
+          {"presplit_priority", o.presplit_by_overlap ? "overlap" : "area"},
+          {"epo_weight", o.epo_depth_weight ? "depth" : "plain"},
+          {"threads", o.threads},
+          {"seed", o.seed}};
 }
 
 nlohmann::json to_json(const TreeStats& st) {

@@ -28,8 +28,7 @@ void add_compare_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "compare", "build every builder's tree on every scene and print a table of their metrics");
-  cmd->add_option("SCENES", args->scenes, "scene files or builtin:KIND?tris=N&seed=S")
-      ->required();
+  cmd->add_option("SCENES", args->scenes, "scene files or builtin:KIND?tris=N&seed=S")->required();
   cmd->add_option("--builders", args->builders, "builders to compare (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(all_builders()));
@@ -57,7 +56,8 @@ void add_compare_command(CLI::App& app) {
                         {"metrics", to_json(st)}});
       }
     }
-    if (!args->json.empty()) write_json(args->json, {{"options", to_json(args->build)}, {"rows", rows}});
+    if (!args->json.empty())
+      write_json(args->json, {{"options", to_json(args->build)}, {"rows", rows}});
   });
 }
 

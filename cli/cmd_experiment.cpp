@@ -15,8 +15,9 @@ void add_run(CLI::App& parent) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = parent.add_subcommand(
-      "run", "run every cell (scene x tree x ray set) of a TOML config; finished cells are kept "
-             "and skipped by a re-run (docs/experiments.md)");
+      "run",
+      "run every cell (scene x tree x ray set) of a TOML config; finished cells are kept "
+      "and skipped by a re-run (docs/experiments.md)");
   cmd->add_option("CONFIG", args->config, "the experiment's TOML file")
       ->required()
       ->check(CLI::ExistingFile);
@@ -37,8 +38,9 @@ void add_run(CLI::App& parent) {
 void add_report(CLI::App& parent) {
   auto dir = std::make_shared<std::string>();
   CLI::App* cmd = parent.add_subcommand(
-      "report", "fit alpha per scene and ray type and write the Markdown report, LaTeX tables "
-                "and plots of a results folder");
+      "report",
+      "fit alpha per scene and ray type and write the Markdown report, LaTeX tables "
+      "and plots of a results folder");
   cmd->add_option("RESULTS_DIR", *dir, "the folder `experiment run` wrote")
       ->required()
       ->check(CLI::ExistingDirectory);

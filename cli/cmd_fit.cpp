@@ -75,8 +75,9 @@ void add_fit_command(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "fit", "fit m = k ((1 - alpha) SAH + alpha EPO) (and with an intercept) with Ceres, per "
-             "scene and ray type, from experiment results (docs/fit.md)");
+      "fit",
+      "fit m = k ((1 - alpha) SAH + alpha EPO) (and with an intercept) with Ceres, per "
+      "scene and ray type, from experiment results (docs/fit.md)");
   cmd->add_option("RESULTS", args->csv, "a results.csv of `epobvh experiment run`")
       ->required()
       ->check(CLI::ExistingFile);

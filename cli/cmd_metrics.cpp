@@ -44,8 +44,9 @@ void add_metrics_command(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "metrics", "measure a tree: SAH, exact EPO, the predictor, counts and (with --rays) the "
-                 "measured traversal cost; build it now or read it with --bvh");
+      "metrics",
+      "measure a tree: SAH, exact EPO, the predictor, counts and (with --rays) the "
+      "measured traversal cost; build it now or read it with --bvh");
   cmd->add_option("SCENE", args->spec, "a scene file or builtin:KIND?tris=N&seed=S")->required();
   add_builder_option(*cmd, args->builder);
   cmd->add_option("--bvh", args->bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
@@ -66,9 +67,8 @@ void add_metrics_command(CLI::App& app) {
     mo.cost = args->build.cost;
     mo.alpha = args->alpha.value_or(default_alpha);
     mo.worst = args->worst;
-    const MetricsReport r = staged("measuring SAH and exact EPO", [&] {
-      return metrics_report(tree.bvh, scene.triangles, mo);
-    });
+    const MetricsReport r = staged("measuring SAH and exact EPO",
+                                   [&] { return metrics_report(tree.bvh, scene.triangles, mo); });
     print_report(scene, tree, r, mo.cost);
     if (!args->breakdown.empty()) write_epo_breakdown(args->breakdown, tree.bvh, r.epo);
 
@@ -76,9 +76,8 @@ void add_metrics_command(CLI::App& app) {
     if (wants_rays(args->rays)) {
       const auto sets = ray_sets(scene, args->rays, args->build.seed);
       TraceOptions to{mo.cost, args->build.threads, !args->rays.no_embree};
-      measured = staged("tracing", [&] {
-        return measure_traversal(tree.bvh, scene.triangles, sets, to).sets;
-      });
+      measured = staged(
+          "tracing", [&] { return measure_traversal(tree.bvh, scene.triangles, sets, to).sets; });
       print_ray_stats(measured);
     }
     if (args->json.empty()) return;
@@ -89,11 +88,12 @@ void add_metrics_command(CLI::App& app) {
     metrics["sah_seconds"] = r.sah_seconds;
     metrics["epo_seconds"] = r.epo_seconds;
     write_json(args->json, {{"scene", to_json(scene, summarize(scene))},
-                            {"tree", {{"description", tree.description},
-                                      {"builder", args->builder},
-                                      {"bvh_file", args->bvh},
-                                      {"options", to_json(args->build)},
-                                      {"build_seconds", tree.build_seconds}}},
+                            {"tree",
+                             {{"description", tree.description},
+                              {"builder", args->builder},
+                              {"bvh_file", args->bvh},
+                              {"options", to_json(args->build)},
+                              {"build_seconds", tree.build_seconds}}},
                             {"metrics", metrics},
                             {"rays", to_json(measured)}});
   });

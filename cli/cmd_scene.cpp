@@ -12,15 +12,18 @@ void add_scene_command(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("scene", "load a scene and print its summary");
-  cmd->add_option("SCENE", args->spec, "a scene file (.obj .ply .gltf .glb, optionally .gz) or builtin:KIND?tris=N&seed=S")
+  cmd->add_option(
+         "SCENE", args->spec,
+         "a scene file (.obj .ply .gltf .glb, optionally .gz) or builtin:KIND?tris=N&seed=S")
       ->required();
   add_load_options(*cmd, args->load);
   cmd->callback([args] {
     const Scene s = load(args->spec, args->load);
     const SceneSummary sum = summarize(s);
     fmt::print("scene        {}\n", s.name);
-    fmt::print("triangles    {} (read {}, dropped {}: {} zero-area, {} non-finite)\n", sum.triangles,
-               s.report.triangles_read, s.report.dropped, s.report.zero_area, s.report.non_finite);
+    fmt::print("triangles    {} (read {}, dropped {}: {} zero-area, {} non-finite)\n",
+               sum.triangles, s.report.triangles_read, s.report.dropped, s.report.zero_area,
+               s.report.non_finite);
     fmt::print("zero-area    {} kept\n", sum.zero_area);
     fmt::print("bounds       ({}, {}, {}) - ({}, {}, {})\n", sum.bounds.lo.x, sum.bounds.lo.y,
                sum.bounds.lo.z, sum.bounds.hi.x, sum.bounds.hi.y, sum.bounds.hi.z);

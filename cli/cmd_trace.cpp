@@ -55,8 +55,9 @@ void add_trace_command(CLI::App& app) {
   cmd->add_option("--bvh", args->bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
   cmd->add_option("--json", args->json, "also write the report as JSON (keys: docs/cli.md)");
   cmd->add_option("--heatmap", args->heatmap, "write the primary rays' cost per pixel as a PNG");
-  cmd->add_option("--compare", args->compare, "a second tree (.bvh) traced with the same rays, "
-                                              "side by side in the heat map with one scale")
+  cmd->add_option("--compare", args->compare,
+                  "a second tree (.bvh) traced with the same rays, "
+                  "side by side in the heat map with one scale")
       ->check(CLI::ExistingFile);
   cmd->add_option("--compare-builder", args->compare_builder,
                   "a second tree built now by this builder (instead of --compare)");

@@ -99,10 +99,10 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
   }
   BvhFile f = staged("reading " + bvh_path, [&] { return read_bvh(bvh_path); });
   if (f.scene_fingerprint != fingerprint(scene.triangles))
-    throw InputError(fmt::format(
-        "{}: the tree was built for another scene (or other load options) than {} ({} "
-        "triangles now, {} in the tree)",
-        bvh_path, scene.name, scene.triangles.size(), f.bvh.triangle_count));
+    throw InputError(
+        fmt::format("{}: the tree was built for another scene (or other load options) than {} ({} "
+                    "triangles now, {} in the tree)",
+                    bvh_path, scene.name, scene.triangles.size(), f.bvh.triangle_count));
   const auto errors = validate(f.bvh, scene.triangles);
   if (!errors.empty())
     throw InputError(fmt::format("{}: invalid tree: {}", bvh_path, fmt::join(errors, "; ")));

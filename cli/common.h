@@ -30,7 +30,7 @@ Scene load(const std::string& spec, const LoadOptions& o);
 // scene (same fingerprint) and to pass the validator.
 struct Tree {
   Bvh bvh;
-  std::string description;  // builder and options, or the file and the builder it records
+  std::string description;   // builder and options, or the file and the builder it records
   double build_seconds = 0;  // 0 when read from a file
 };
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,

@@ -59,7 +59,8 @@ nlohmann::json to_json(const EpoResult& e) {
   nlohmann::json worst = nlohmann::json::array();
   for (const EpoNode& n : e.worst) {
     nlohmann::json tris = nlohmann::json::array();
-    for (const EpoOverlap& o : n.triangles) tris.push_back({{"triangle", o.triangle}, {"area", o.area}});
+    for (const EpoOverlap& o : n.triangles)
+      tris.push_back({{"triangle", o.triangle}, {"area", o.area}});
     worst.push_back({{"node", n.node},
                      {"depth", n.depth},
                      {"leaf", n.leaf},
@@ -70,8 +71,9 @@ nlohmann::json to_json(const EpoResult& e) {
                      {"overlapping", n.overlapping},
                      {"triangles", tris}});
   }
-  return {{"epo", e.epo},       {"inner", e.inner},     {"leaves", e.leaves},
-          {"surface_area", e.surface_area}, {"by_depth", depth}, {"worst", worst}};
+  return {{"epo", e.epo},       {"inner", e.inner},
+          {"leaves", e.leaves}, {"surface_area", e.surface_area},
+          {"by_depth", depth},  {"worst", worst}};
 }
 
 nlohmann::json to_json(const RayTypeStats& s) {

@@ -38,8 +38,8 @@ std::vector<RaySet> ray_sets(const Scene& scene, RayArgs& a, std::uint64_t seed)
     a.options.has_camera = true;
   }
   if (!a.camera.empty()) {
-    const Camera base = a.options.has_camera ? a.options.camera
-                                             : default_camera(summarize(scene).bounds);
+    const Camera base =
+        a.options.has_camera ? a.options.camera : default_camera(summarize(scene).bounds);
     a.options.camera = parse_camera(a.camera, "--camera", base);
     a.options.has_camera = true;
   }

@@ -11,8 +11,8 @@
 namespace epobvh::cli {
 
 struct RayArgs {
-  std::string spec;      // --rays diffuse:N,primary:WxH,ao:N
-  std::string camera;    // --camera "eye=.. target=.. up=.. fov=.."
+  std::string spec;    // --rays diffuse:N,primary:WxH,ao:N
+  std::string camera;  // --camera "eye=.. target=.. up=.. fov=.."
   std::string camera_file;
   std::string ray_file;  // --ray-file: read the sets from here instead of generating them
   std::string save_rays;

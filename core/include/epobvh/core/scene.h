@@ -10,10 +10,10 @@ namespace epobvh {
 
 // What loading found, for the scene summary and for warnings.
 struct LoadReport {
-  std::uint64_t triangles_read = 0;  // after triangulation, before any is dropped
-  std::uint64_t zero_area = 0;       // exactly zero area (double-precision cross product)
-  std::uint64_t non_finite = 0;      // a NaN or infinite coordinate
-  std::uint64_t dropped = 0;         // removed from `triangles`
+  std::uint64_t triangles_read = 0;   // after triangulation, before any is dropped
+  std::uint64_t zero_area = 0;        // exactly zero area (double-precision cross product)
+  std::uint64_t non_finite = 0;       // a NaN or infinite coordinate
+  std::uint64_t dropped = 0;          // removed from `triangles`
   std::vector<std::string> warnings;  // for people: what was dropped, naming file and line
 };
 

@@ -3,7 +3,7 @@
 #include <cstring>
 #include <limits>
 
-#include "hash.h"
+#include "epobvh/core/hash.h"
 
 namespace epobvh {
 
@@ -13,7 +13,7 @@ bool Bvh::operator==(const Bvh& o) const {
 }
 
 std::uint64_t topology_hash(const Bvh& bvh) {
-  detail::Fnv1a h;
+  Fnv1a h;
   h.value(bvh.triangle_count);
   h.bytes(bvh.nodes.data(), bvh.nodes.size() * sizeof(BvhNode));
   h.bytes(bvh.refs.data(), bvh.refs.size() * sizeof(std::uint32_t));

@@ -3,12 +3,12 @@
 #include <bit>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 
 #include <fmt/format.h>
 
+#include "epobvh/core/binary_reader.h"
 #include "epobvh/core/error.h"
-#include "hash.h"
+#include "epobvh/core/hash.h"
 
 namespace epobvh {
 
@@ -34,38 +34,8 @@ class Writer {
   std::vector<char> buf_;
 };
 
-class Reader {
- public:
-  Reader(const std::string& path, std::vector<char> data) : path_(path), data_(std::move(data)) {}
-
-  template <typename T>
-  T get(const char* what) {
-    T v;
-    bytes(&v, sizeof v, what);
-    return v;
-  }
-  void bytes(void* p, std::size_t n, const char* what) {
-    if (data_.size() - pos_ < n)
-      throw InputError(fmt::format("{}: truncated at byte {}: {} needs {} bytes, {} remain", path_,
-                                   pos_, what, n, data_.size() - pos_));
-    std::memcpy(p, data_.data() + pos_, n);
-    pos_ += n;
-  }
-  std::size_t pos() const { return pos_; }
-  std::size_t remaining() const { return data_.size() - pos_; }
-  const std::vector<char>& data() const { return data_; }
-  [[noreturn]] void fail(std::size_t at, const std::string& why) const {
-    throw InputError(fmt::format("{}: byte {}: {}", path_, at, why));
-  }
-
- private:
-  std::string path_;
-  std::vector<char> data_;
-  std::size_t pos_ = 0;
-};
-
 std::uint64_t checksum(const char* p, std::size_t n) {
-  detail::Fnv1a h;
+  Fnv1a h;
   h.bytes(p, n);
   return h.h;
 }
@@ -93,9 +63,7 @@ void write_bvh(const std::string& path, const BvhFile& file) {
 }
 
 BvhFile read_bvh(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path));
-  Reader r(path, std::vector<char>(std::istreambuf_iterator<char>(in), {}));
+  BinaryReader r(path, "the tree file");
 
   char magic[8];
   r.bytes(magic, sizeof magic, "the magic number");

@@ -1,7 +1,7 @@
 #include "epobvh/core/scene.h"
 
 #include "epobvh/core/parallel.h"
-#include "hash.h"
+#include "epobvh/core/hash.h"
 
 namespace epobvh {
 
@@ -29,11 +29,11 @@ std::uint64_t fingerprint(const std::vector<Triangle>& triangles) {
   const std::size_t chunk = 1 << 16;
   std::vector<std::uint64_t> part((triangles.size() + chunk - 1) / chunk);
   parallel_chunks(triangles.size(), chunk, [&](std::size_t b, std::size_t e) {
-    detail::Fnv1a h;
+    Fnv1a h;
     h.bytes(triangles.data() + b, (e - b) * sizeof(Triangle));
     part[b / chunk] = h.h;
   });
-  detail::Fnv1a h;
+  Fnv1a h;
   h.value(std::uint64_t(triangles.size()));
   for (std::uint64_t p : part) h.value(p);
   return h.h;

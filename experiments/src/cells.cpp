@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "epobvh/core/hash.h"
 #include "epobvh/experiments/results.h"
 
 namespace epobvh {
@@ -40,10 +41,10 @@ std::string cell_key(const ExperimentConfig& config, const SceneEntry& scene,
 }
 
 std::string cell_id(const std::string& key) {
-  // FNV-1a: the file name needs a stable spread, not cryptography; load() compares the full key.
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : key) h = (h ^ ch) * 1099511628211ull;
-  return fmt::format("{:016x}", h);
+  // The file name needs a stable spread, not cryptography; load() compares the full key.
+  Fnv1a h;
+  h.bytes(key.data(), key.size());
+  return fmt::format("{:016x}", h.h);
 }
 
 CellStore::CellStore(std::string out_dir) : dir_(std::move(out_dir) + "/cells") {

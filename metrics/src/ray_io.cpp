@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 
+#include "epobvh/core/binary_reader.h"
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/rays.h"
 
@@ -27,33 +27,12 @@ struct SetHeader {
 };
 static_assert(sizeof(SetHeader) == 32);
 
-class Cursor {
- public:
-  Cursor(const std::string& path, const std::vector<char>& data) : path_(path), data_(data) {}
-  void bytes(void* p, std::size_t n, const char* what) {
-    if (data_.size() - pos_ < n)
-      throw InputError(fmt::format("{}: truncated at byte {}: {} needs {} bytes, {} remain", path_,
-                                   pos_, what, n, data_.size() - pos_));
-    std::memcpy(p, data_.data() + pos_, n);
-    pos_ += n;
-  }
-  std::size_t pos() const { return pos_; }
-  [[noreturn]] void fail(std::size_t at, const std::string& why) const {
-    throw InputError(fmt::format("{}: byte {}: {}", path_, at, why));
-  }
-
- private:
-  const std::string& path_;
-  const std::vector<char>& data_;
-  std::size_t pos_ = 0;
-};
-
 bool valid(const Ray& r) {
   return is_finite(r.org) && is_finite(r.dir) && dot(r.dir, r.dir) > 0 && r.tmin >= 0 &&
          !std::isnan(r.tmax) && r.tmax >= r.tmin;
 }
 
-RaySet read_set(Cursor& c) {
+RaySet read_set(BinaryReader& c) {
   const std::size_t at = c.pos();
   SetHeader h;
   c.bytes(&h, sizeof h, "a ray set header");
@@ -96,10 +75,7 @@ void write_rays(const std::string& path, const RayFile& file) {
 }
 
 RayFile read_rays(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open ray file", path));
-  const std::vector<char> data{std::istreambuf_iterator<char>(in), {}};
-  Cursor c(path, data);
+  BinaryReader c(path, "the ray file");
   char magic[8];
   c.bytes(magic, 8, "the magic number");
   if (std::memcmp(magic, kMagic, 8) != 0) c.fail(0, "not an epobvh ray file (bad magic)");
@@ -112,8 +88,8 @@ RayFile read_rays(const std::string& path) {
   RayFile f;
   c.bytes(&f.scene_fingerprint, 8, "the scene fingerprint");
   for (std::uint32_t i = 0; i < sets; ++i) f.sets.push_back(read_set(c));
-  if (c.pos() != data.size())
-    c.fail(c.pos(), fmt::format("{} trailing bytes after the last set", data.size() - c.pos()));
+  if (c.remaining() != 0)
+    c.fail(c.pos(), fmt::format("{} trailing bytes after the last set", c.remaining()));
   return f;
 }
 

@@ -2,7 +2,7 @@
 
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_ONLY_PNG
-#include <stb_image.h>
+#include <stb/stb_image.h>
 
 #include <memory>
 #include <set>

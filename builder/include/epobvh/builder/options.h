@@ -13,7 +13,10 @@ struct BuildOptions {
   int max_leaf = 4;    // --max-leaf: a leaf never holds more references
   int min_leaf = 1;    // --min-leaf: nodes this small become leaves without a split search
   int bins = 32;       // --bins
-  double alpha = 0.0;  // --alpha: the EPO weight of the `epo` builder's split cost
+  // --alpha: the EPO weight of the `epo` builder's split cost. 0.25 is the measured default for
+  // object splits (docs/results.md: never above `sah` on the scenes measured); 0.5 is better with
+  // --spatial-splits. 0 gives exactly the `sah` tree.
+  double alpha = 0.25;
   // The `epo` builder's splitting (docs/builder.md). Budgets are extra references as a fraction
   // of the triangle count.
   bool spatial_splits = false;             // --spatial-splits

@@ -1,10 +1,11 @@
 #pragma once
-// FNV-1a over bytes: the fingerprints and topology hashes need stability, not cryptography.
+// FNV-1a 64 over bytes: fingerprints, topology hashes, checksums and cache keys need stability
+// across runs and machines, not cryptography.
 
 #include <cstdint>
 #include <cstring>
 
-namespace epobvh::detail {
+namespace epobvh {
 
 struct Fnv1a {
   std::uint64_t h = 14695981039346656037ull;  // 0xcbf29ce484222325
@@ -18,4 +19,4 @@ struct Fnv1a {
   }
 };
 
-}  // namespace epobvh::detail
+}  // namespace epobvh

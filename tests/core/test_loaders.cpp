@@ -661,6 +661,9 @@ struct SharedScene {
   Vec3f lo, hi;
 };
 
+// A stable, readable test name (the default would print the bytes, the file pointer included).
+void PrintTo(const SharedScene& s, std::ostream* os) { *os << s.file; }
+
 class SharedScenes : public ::testing::TestWithParam<SharedScene> {};
 
 TEST_P(SharedScenes, CountsAndBoundsMatchTheReadme) {

@@ -113,6 +113,10 @@ struct BadCase {
   const char* key;  // "" for a syntax error
 };
 
+// gtest prints a parameter into the test's name; the default dumps the object's bytes, pointers
+// included, so the name would change from run to run and ctest could not find the test again.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.what; }
+
 const std::string scene = "[[scene]]\nspec = \"builtin:room\"\n";       // lines 1-2
 const std::string rays = "[[rays]]\ntype = \"diffuse\"\ncount = 10\n";  // 3 lines
 const std::string sah = "[[builder]]\nname = \"sah\"\n";                // 2 lines

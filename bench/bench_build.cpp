@@ -4,7 +4,7 @@
 //
 //   bench_build [--runs N] [--threads T] [--scenes DIR] [--sanmiguel]
 //
-// Zero-area triangles are kept, as in the reference figures of /work/shared/REFERENCES.md.
+// Zero-area triangles are kept, as in the reference figures of ../shared/REFERENCES.md.
 
 #include <fmt/format.h>
 

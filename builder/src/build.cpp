@@ -1,8 +1,8 @@
 #include "epobvh/builder/build.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "epobvh/builder/embree_builder.h"
 #include "epobvh/builder/epo_builder.h"

@@ -1,10 +1,10 @@
 #include "epobvh/core/bvh_io.h"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cstring>
 #include <fstream>
-
-#include <fmt/format.h>
 
 #include "epobvh/core/binary_reader.h"
 #include "epobvh/core/error.h"
@@ -23,7 +23,9 @@ constexpr std::uint32_t kVersion = 1;
 class Writer {
  public:
   template <typename T>
-  void put(const T& v) { bytes(&v, sizeof v); }
+  void put(const T& v) {
+    bytes(&v, sizeof v);
+  }
   void bytes(const void* p, std::size_t n) {
     const auto* c = static_cast<const char*>(p);
     buf_.insert(buf_.end(), c, c + n);
@@ -106,7 +108,7 @@ BvhFile read_bvh(const std::string& path) {
   for (std::uint32_t k = 0; k < refs; ++k)
     if (f.bvh.refs[k] >= f.bvh.triangle_count)
       r.fail(sum_at - 4ull * (refs - k), fmt::format("reference {} names triangle {} of {}", k,
-                                                       f.bvh.refs[k], f.bvh.triangle_count));
+                                                     f.bvh.refs[k], f.bvh.triangle_count));
   return f;
 }
 

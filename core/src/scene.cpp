@@ -1,7 +1,7 @@
 #include "epobvh/core/scene.h"
 
-#include "epobvh/core/parallel.h"
 #include "epobvh/core/hash.h"
+#include "epobvh/core/parallel.h"
 
 namespace epobvh {
 

@@ -50,8 +50,8 @@ class Checker {
         continue;
       }
       if (node.left() <= i || std::uint64_t(node.right()) >= n) {
-        fail("inner node {} has children {} and {} outside ({}, {})", i, node.left(),
-             node.right(), i, n);
+        fail("inner node {} has children {} and {} outside ({}, {})", i, node.left(), node.right(),
+             i, n);
         return false;
       }
       for (std::uint32_t c : {node.left(), node.right()}) {
@@ -77,7 +77,8 @@ class Checker {
       const BvhNode& node = bvh_.nodes[i];
       if (node.is_leaf()) continue;
       for (std::uint32_t c : {node.left(), node.right()})
-        if (!node.bounds.contains(bvh_.nodes[c].bounds)) fail("child {} leaves the box of {}", c, i);
+        if (!node.bounds.contains(bvh_.nodes[c].bounds))
+          fail("child {} leaves the box of {}", c, i);
     }
   }
 
@@ -102,7 +103,8 @@ class Checker {
     for (std::size_t t = 0; t < tris_.size(); ++t) {
       const double a = tris_[t].area();
       if (a == 0.0) continue;
-      if (times[t] == 0) fail("triangle {} (area {}) is not referenced", t, a);
+      if (times[t] == 0)
+        fail("triangle {} (area {}) is not referenced", t, a);
       else if (times[t] > 1 && covered[t] < a * (1 - 1e-4))
         fail("the leaves of triangle {} cover {} of its area {}", t, covered[t], a);
     }

@@ -7,8 +7,10 @@ namespace epobvh {
 double sah(const Bvh& bvh, const CostConstants& cost) {
   double inner = 0, leaves = 0;
   for (const BvhNode& n : bvh.nodes) {
-    if (n.is_leaf()) leaves += double(n.count) * double(n.bounds.area());
-    else inner += double(n.bounds.area());
+    if (n.is_leaf())
+      leaves += double(n.count) * double(n.bounds.area());
+    else
+      inner += double(n.bounds.area());
   }
   const double root = bvh.root().bounds.area();
   // A tree over one point (or a flat scene seen edge-on) has a root of zero area: SAH is then the

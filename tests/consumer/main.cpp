@@ -1,10 +1,10 @@
 // Builds a tree over a built-in scene through the installed package and checks it.
-#include <cstdio>
-
 #include <epobvh/builder/build.h>
 #include <epobvh/core/builtin_scenes.h>
 #include <epobvh/core/validate.h>
 #include <epobvh/metrics/sah.h>
+
+#include <cstdio>
 
 int main() {
   const auto tris = epobvh::make_builtin(epobvh::parse_builtin_spec("builtin:room?tris=2000"));

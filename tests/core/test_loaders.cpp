@@ -652,7 +652,7 @@ TEST(LoadScene, BuiltinSpecsGoToTheGenerator) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The shared scenes: counts and zero-area counts from /work/shared/scenes/README.md, with every
+// The shared scenes: counts and zero-area counts from ../shared/scenes/README.md, with every
 // triangle kept, and the bounding boxes to the digits printed there.
 
 struct SharedScene {

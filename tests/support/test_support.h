@@ -3,11 +3,10 @@
 // folder is absent), small built-in scenes and temporary files.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 namespace epobvh::test {
 
@@ -27,8 +26,8 @@ inline std::string shared_scene(const std::string& file) {
   return std::filesystem::exists(path) ? path : std::string();
 }
 
-#define EPOBVH_REQUIRE_SHARED_SCENE(var, file)                                      \
-  const std::string var = ::epobvh::test::shared_scene(file);                      \
+#define EPOBVH_REQUIRE_SHARED_SCENE(var, file)                \
+  const std::string var = ::epobvh::test::shared_scene(file); \
   if (var.empty()) GTEST_SKIP() << "shared scene " << (file) << " not available"
 
 // A fresh temporary directory per test, removed at the end.

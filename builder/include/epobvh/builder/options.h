@@ -19,13 +19,13 @@ struct BuildOptions {
   double alpha = 0.25;
   // The `epo` builder's splitting (docs/builder.md). Budgets are extra references as a fraction
   // of the triangle count.
-  bool spatial_splits = false;             // --spatial-splits
-  double spatial_budget = 0.5;             // --spatial-budget
+  bool spatial_splits = false;              // --spatial-splits
+  double spatial_budget = 0.5;              // --spatial-budget
   double spatial_overlap_threshold = 1e-5;  // --spatial-overlap: SBVH's alpha, of A(root)
-  double presplit_budget = 0.0;            // --presplit BUDGET
-  bool presplit_by_overlap = true;         // --presplit-priority overlap|area
-  bool epo_depth_weight = true;            // --epo-weight depth|plain
-  int threads = 0;     // --threads: 0 = all cores; trees are identical for every value
+  double presplit_budget = 0.0;             // --presplit BUDGET
+  bool presplit_by_overlap = true;          // --presplit-priority overlap|area
+  bool epo_depth_weight = true;             // --epo-weight depth|plain
+  int threads = 0;         // --threads: 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // --seed
 };
 

@@ -53,14 +53,16 @@ struct Box3 {
   }
   // Closed-interval overlap: boxes that only touch overlap.
   constexpr bool overlaps(const Box3& b) const {
-    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y &&
-           lo.z <= b.hi.z && b.lo.z <= hi.z;
+    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y && lo.z <= b.hi.z &&
+           b.lo.z <= hi.z;
   }
   constexpr bool operator==(const Box3&) const = default;
 };
 
 template <typename T>
-constexpr Box3<T> join(Box3<T> a, const Box3<T>& b) { return a.extend(b); }
+constexpr Box3<T> join(Box3<T> a, const Box3<T>& b) {
+  return a.extend(b);
+}
 template <typename T>
 constexpr Box3<T> intersect(const Box3<T>& a, const Box3<T>& b) {
   return {max(a.lo, b.lo), min(a.hi, b.hi)};

@@ -3,12 +3,12 @@
 // range into chunks whose boundaries depend only on the range (never on the thread count) and
 // combines the chunk results in index order, so results are the same bits for any --threads.
 
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
 #include <cstddef>
 #include <memory>
 #include <vector>
-
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 namespace epobvh {
 

@@ -37,17 +37,25 @@ using Vec3f = Vec3<float>;
 using Vec3d = Vec3<double>;
 
 template <typename T>
-constexpr Vec3<T> operator*(T s, const Vec3<T>& v) { return v * s; }
+constexpr Vec3<T> operator*(T s, const Vec3<T>& v) {
+  return v * s;
+}
 template <typename T>
-constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 template <typename T>
 constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <typename T>
-inline T length(const Vec3<T>& v) { return std::sqrt(dot(v, v)); }
+inline T length(const Vec3<T>& v) {
+  return std::sqrt(dot(v, v));
+}
 template <typename T>
-inline Vec3<T> normalize(const Vec3<T>& v) { return v / length(v); }
+inline Vec3<T> normalize(const Vec3<T>& v) {
+  return v / length(v);
+}
 template <typename T>
 constexpr Vec3<T> min(const Vec3<T>& a, const Vec3<T>& b) {
   return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};

@@ -60,6 +60,7 @@ void add_metrics_command(CLI::App& app) {
   add_ray_options(*cmd, args->rays);
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);
+    const bool trace_rays = wants_rays(args->rays);  // checks the ray options before any work
     if (args->alpha) args->build.alpha = *args->alpha;
     const Scene scene = load(args->spec, args->load);
     const Tree tree = get_tree(scene, args->builder, args->bvh, args->build);
@@ -73,7 +74,7 @@ void add_metrics_command(CLI::App& app) {
     if (!args->breakdown.empty()) write_epo_breakdown(args->breakdown, tree.bvh, r.epo);
 
     std::vector<RayTypeStats> measured;
-    if (wants_rays(args->rays)) {
+    if (trace_rays) {
       const auto sets = ray_sets(scene, args->rays, args->build.seed);
       TraceOptions to{mo.cost, args->build.threads, !args->rays.no_embree};
       measured = staged(

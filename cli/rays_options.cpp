@@ -9,7 +9,8 @@
 namespace epobvh::cli {
 
 void add_ray_options(CLI::App& cmd, RayArgs& a) {
-  cmd.add_option("--rays", a.spec, "ray sets, e.g. diffuse:1000000,primary:1024x768,ao:1000000");
+  cmd.add_option("--rays", a.spec, "ray sets, e.g. diffuse:1000000,primary:1024x768,ao:1000000")
+      ->check([](const std::string& v) { return v.empty() ? std::string("empty ray spec") : ""; });
   cmd.add_option("--camera", a.camera,
                  "primary camera: \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\" (default: from the "
                  "scene bounds)");
@@ -21,7 +22,13 @@ void add_ray_options(CLI::App& cmd, RayArgs& a) {
   cmd.add_flag("--no-embree-check", a.no_embree, "skip the cross-check with Embree's intersector");
 }
 
-bool wants_rays(const RayArgs& a) { return !a.spec.empty() || !a.ray_file.empty(); }
+bool wants_rays(const RayArgs& a) {
+  const bool rays = !a.spec.empty() || !a.ray_file.empty();
+  // A camera or a file to save to without rays would be ignored without a word.
+  if (!rays && (!a.camera.empty() || !a.camera_file.empty() || !a.save_rays.empty()))
+    throw InputError("--camera, --camera-file and --save-rays need --rays");
+  return rays;
+}
 
 std::vector<RaySet> ray_sets(const Scene& scene, RayArgs& a, std::uint64_t seed) {
   if (!a.ray_file.empty()) {

@@ -1,0 +1,77 @@
+// `epobvh experiment run`, `experiment report`'s input and `epobvh fit` through the program: a
+// re-run keeps every finished cell, and the fit the CLI prints is the library's fit of the rows
+// the run wrote.
+
+#include <fstream>
+
+#include "cli_run.h"
+#include "epobvh/fit/fit.h"
+#include "epobvh/fit/fit_csv.h"
+
+namespace epobvh::test {
+namespace {
+
+const char* kConfig = R"(
+[[scene]]
+spec = "builtin:room?tris=600&seed=3"
+
+[[rays]]
+type = "diffuse"
+count = 600
+seed = 2
+
+[[builder]]
+name = "sah"
+max_leaf = [1, 2, 4, 8]
+bins = [4, 32]
+
+[[builder]]
+name = "median"
+max_leaf = [2, 8]
+)";
+
+std::string write_config(const TempDir& dir) {
+  const std::string path = dir.file("tiny.toml");
+  std::ofstream(path) << kConfig;
+  return path;
+}
+
+TEST(CliExperiment, ReRunKeepsEveryCellAndFitMatchesTheLibrary) {
+  TempDir dir;
+  const std::string config = write_config(dir), out = dir.file("out");
+  const CliResult first = run_cli(dir, {"experiment", "run", config, "--out", out});
+  ASSERT_EQ(first.status, 0) << describe(first);
+  EXPECT_NE(first.out.find("10 cells (10 computed, 0 kept"), std::string::npos) << first.out;
+
+  const CliResult again = run_cli(dir, {"experiment", "run", config, "--out", out});
+  ASSERT_EQ(again.status, 0) << describe(again);
+  EXPECT_NE(again.out.find("10 cells (0 computed, 10 kept"), std::string::npos) << again.out;
+
+  const std::string csv = out + "/results.csv", json = dir.file("fit.json");
+  const CliResult fit = run_cli(dir, {"fit", csv, "--rays", "diffuse", "--json", json});
+  ASSERT_EQ(fit.status, 0) << describe(fit);
+  const nlohmann::json j = read_json(json);
+  ASSERT_EQ(j.size(), 1u);
+  const FitResult want = fit_alpha(read_fit_rows_csv(csv, j[0]["scene"], "diffuse"));
+  EXPECT_EQ(j[0]["fit"]["rows"], 10);
+  EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["alpha"].get<double>(), want.proportional.alpha);
+  EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["k"].get<double>(), want.proportional.k);
+}
+
+TEST(CliExperiment, BadConfigAndMissingRowsAreNamed) {
+  TempDir dir;
+  const std::string config = dir.file("bad.toml");
+  std::ofstream(config) << "[[scene]]\nspec = \"builtin:room\"\n[[builder]]\nname = \"nope\"\n";
+  const CliResult bad = run_cli(dir, {"experiment", "run", config, "--out", dir.file("o")});
+  EXPECT_EQ(bad.status, 2) << describe(bad);
+  EXPECT_NE(bad.err.find("bad.toml:"), std::string::npos) << bad.err;
+
+  const std::string csv = dir.file("r.csv");
+  std::ofstream(csv) << "scene,rays,sah,epo,m_mean\nroom,diffuse,1,2,3\n";
+  const CliResult none = run_cli(dir, {"fit", csv, "--scene", "hall"});
+  EXPECT_EQ(none.status, 2) << describe(none);
+  EXPECT_NE(none.err.find("r.csv"), std::string::npos) << none.err;
+}
+
+}  // namespace
+}  // namespace epobvh::test

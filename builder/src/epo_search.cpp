@@ -257,36 +257,23 @@ std::optional<EpoSearch::Split> EpoSearch::find(const NodeInfo& node, const EpoC
   Boxf best_left, best_right;
   for (int axis = 0; axis < 3; ++axis) {
     if (map.scale[axis] == 0.0f) continue;
-    // The candidates of BinnedSearch: the boundaries after non-empty bins.
-    BinArray<int> used;
-    int m = 0;
-    for (int i = 0; i < map.bins; ++i) {
-      used[m] = i;
-      m += b.count[axis][i] != 0;
-    }
-    BinArray<Boxf> suffix;
-    BinArray<std::size_t> suffix_count;
-    Boxf acc;
-    std::size_t n = 0;
-    for (int j = m - 1; j > 0; --j) {
-      acc.extend(b.bounds[axis][used[j]]);
-      n += b.count[axis][used[j]];
-      suffix[j] = acc;
-      suffix_count[j] = n;
-      if (!epo) continue;
+    // The candidates of BinnedSearch, and the EPO histograms summed over the same suffixes.
+    const BinSweep sw(b, axis, map.bins);
+    const int m = sw.m;
+    for (int j = m - 1; epo && j > 0; --j) {
       double* sj = &suffix_slabs[std::size_t(j * h3)];
-      const double* bin = &ns->refs[ns->at(axis, used[j], 0, 0)];
+      const double* bin = &ns->refs[ns->at(axis, sw.used[j], 0, 0)];
       for (int i = 0; i < h3; ++i) sj[i] = bin[i] + (j + 1 < m ? sj[i + h3] : 0.0);
     }
     std::fill(prefix.begin(), prefix.end(), 0.0);
     EpoCandidate c;
     for (int j = 1; j < m; ++j) {
-      c.left.extend(b.bounds[axis][used[j - 1]]);
-      c.left_count += b.count[axis][used[j - 1]];
-      c.right = suffix[j];
-      c.right_count = suffix_count[j];
+      c.left.extend(b.bounds[axis][sw.used[j - 1]]);
+      c.left_count += b.count[axis][sw.used[j - 1]];
+      c.right = sw.suffix[j];
+      c.right_count = sw.suffix_count[j];
       if (epo) {
-        const double* bin = &ns->refs[ns->at(axis, used[j - 1], 0, 0)];
+        const double* bin = &ns->refs[ns->at(axis, sw.used[j - 1], 0, 0)];
         for (int i = 0; i < h3; ++i) prefix[std::size_t(i)] += bin[i];
         const Boxf both = intersect(c.left, c.right);
         const Slabs3 right{h, &suffix_slabs[std::size_t(j * h3)]};
@@ -296,7 +283,7 @@ std::optional<EpoSearch::Split> EpoSearch::find(const NodeInfo& node, const EpoC
       }
       const double s = cost.split_cost(node, state, c);
       if (!best || s < best->cost) {
-        best = Split{map, axis, used[j], s, c.left_overlap, c.right_overlap};
+        best = Split{map, axis, sw.used[j], s, c.left_overlap, c.right_overlap};
         best_left = c.left;
         best_right = c.right;
       }

@@ -55,6 +55,31 @@ struct Bins {
 // counts merge exactly, so the result is the same for any thread count).
 void bin_references(const NodeInfo& node, const BinMapping& map, Bins& bins);
 
+// The candidate planes of one axis. Only the boundaries after non-empty bins are distinct
+// candidates (across empty bins neither side changes); small nodes, the vast majority, have few
+// non-empty bins, and scoring only those is what makes the search cheap there.
+struct BinSweep {
+  BinArray<int> used;  // the non-empty bins, in order; used[0 .. m)
+  int m = 0;
+  BinArray<Boxf> suffix;  // suffix[j]: the union of the bins used[j .. m), for j >= 1
+  BinArray<std::size_t> suffix_count;
+
+  BinSweep(const Bins& b, int axis, int bins) {
+    for (int i = 0; i < bins; ++i) {  // branch-free: emptiness is unpredictable
+      used[m] = i;
+      m += b.count[axis][i] != 0;
+    }
+    Boxf acc;
+    std::size_t n = 0;
+    for (int j = m - 1; j > 0; --j) {
+      acc.extend(b.bounds[axis][used[j]]);
+      n += b.count[axis][used[j]];
+      suffix[j] = acc;
+      suffix_count[j] = n;
+    }
+  }
+};
+
 struct BinnedSearch {
   int bins = 32;  // of large nodes
 
@@ -81,34 +106,15 @@ struct BinnedSearch {
     std::optional<Split> best;
     for (int axis = 0; axis < 3; ++axis) {
       if (map.scale[axis] == 0.0f) continue;
-      // Only the boundaries after non-empty bins are distinct candidates (across empty bins the
-      // sides do not change). Small nodes, the vast majority, have few non-empty bins, and
-      // scoring only those is what makes the search cheap there.
-      BinArray<int> used;
-      int m = 0;
-      for (int i = 0; i < map.bins; ++i) {  // branch-free: emptiness is unpredictable
-        used[m] = i;
-        m += b.count[axis][i] != 0;
-      }
-      // Suffix boxes and counts over the non-empty bins: suffix[j] covers used[j .. m).
-      BinArray<Boxf> suffix;
-      BinArray<std::size_t> suffix_count;
-      Boxf acc;
-      std::size_t n = 0;
-      for (int j = m - 1; j > 0; --j) {
-        acc.extend(b.bounds[axis][used[j]]);
-        n += b.count[axis][used[j]];
-        suffix[j] = acc;
-        suffix_count[j] = n;
-      }
+      const BinSweep sw(b, axis, map.bins);
       Candidate c;
-      for (int j = 1; j < m; ++j) {
-        c.left.extend(b.bounds[axis][used[j - 1]]);
-        c.left_count += b.count[axis][used[j - 1]];
-        c.right = suffix[j];
-        c.right_count = suffix_count[j];
+      for (int j = 1; j < sw.m; ++j) {
+        c.left.extend(b.bounds[axis][sw.used[j - 1]]);
+        c.left_count += b.count[axis][sw.used[j - 1]];
+        c.right = sw.suffix[j];
+        c.right_count = sw.suffix_count[j];
         const double s = cost.split_cost(node, state, c);
-        if (!best || s < best->cost) best = Split{map, axis, used[j], s};
+        if (!best || s < best->cost) best = Split{map, axis, sw.used[j], s};
       }
     }
     return best;

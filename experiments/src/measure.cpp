@@ -97,7 +97,7 @@ struct SceneBench::Impl {
   CostConstants cost;
   std::string camera;
   std::vector<RaySet> rays;
-  std::vector<std::vector<float>> embree_t;  // Embree's hit distance per set and ray
+  std::vector<EmbreeReference::Result> embree;  // Embree's answers per set, traced once
   double prepare_seconds = 0;
 };
 
@@ -112,7 +112,7 @@ SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const 
   b.camera = camera;
   b.rays = make_rays(b.scene, rays, camera, ray_dir);
   const EmbreeReference embree(b.scene.triangles);
-  for (const RaySet& set : b.rays) b.embree_t.push_back(embree.trace(set).t);
+  for (const RaySet& set : b.rays) b.embree.push_back(embree.trace(set));
   b.prepare_seconds = since(start);
 }
 
@@ -145,7 +145,7 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
     r.m_stddev = s.stddev_cost;
     r.lcv = s.lcv;
     r.hit_rate = s.rays ? double(s.hits) / double(s.rays) : 0;
-    r.embree_agreement = agreement(b.rays[i], counts.t, b.embree_t[i]);
+    r.embree_agreement = agreement(b.rays[i], counts, b.embree[i]);
     r.trace_seconds = counts.seconds;
     m.rays.push_back(r);
   }

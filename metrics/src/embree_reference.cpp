@@ -119,32 +119,18 @@ bool agrees(RayKind kind, const Ray& ray, RayAnswer ours, RayAnswer embree, bool
   return std::fabs(double(ours.t) - double(embree.t)) <= 1e-4 * scale;
 }
 
-namespace {
-
-double agreement(const RaySet& rays, const std::vector<float>& ours_t,
-                 const std::vector<float>& embree_t, const std::uint32_t* ours_tri,
-                 const std::uint32_t* embree_tri, bool strict) {
+double agreement(const RaySet& rays, const TraceCounts& ours, const EmbreeReference::Result& embree,
+                 bool strict) {
   const std::size_t n = rays.rays.size();
-  if (ours_t.size() != n || embree_t.size() != n)
+  if (ours.t.size() != n || embree.t.size() != n || ours.triangle.size() != n ||
+      embree.triangle.size() != n)
     throw std::invalid_argument("agreement: sizes differ");
   if (n == 0) return 1.0;
   std::size_t same = 0;
   for (std::size_t i = 0; i < n; ++i)
-    same += agrees(rays.kind, rays.rays[i], {ours_t[i], ours_tri ? ours_tri[i] : UINT32_MAX},
-                   {embree_t[i], embree_tri ? embree_tri[i] : UINT32_MAX - 1}, strict);
+    same += agrees(rays.kind, rays.rays[i], {ours.t[i], ours.triangle[i]},
+                   {embree.t[i], embree.triangle[i]}, strict);
   return double(same) / double(n);
-}
-
-}  // namespace
-
-double agreement(const RaySet& rays, const TraceCounts& ours, const EmbreeReference::Result& embree,
-                 bool strict) {
-  return agreement(rays, ours.t, embree.t, ours.triangle.data(), embree.triangle.data(), strict);
-}
-
-double agreement(const RaySet& rays, const std::vector<float>& ours,
-                 const std::vector<float>& embree, bool strict) {
-  return agreement(rays, ours, embree, nullptr, nullptr, strict);
 }
 
 }  // namespace epobvh

@@ -148,7 +148,7 @@ TEST(ExperimentRun, RowsColumnsAndValuesEqualDirectCalls) {
         EXPECT_NEAR(row["m_mean"].get<double>(), 1.5 * st.mean_inner + 1.0 * st.mean_tris,
                     1e-12 * st.mean_cost);
         EXPECT_EQ(row["embree_agreement"].get<double>(),
-                  agreement(sets[r], counts.t, embree.trace(sets[r]).t));
+                  agreement(sets[r], counts, embree.trace(sets[r])));
         EXPECT_GT(row["embree_agreement"].get<double>(), 0.99);
       }
     }

@@ -51,8 +51,5 @@ bool agrees(RayKind kind, const Ray& ray, RayAnswer ours, RayAnswer embree, bool
 // The fraction of rays that agree.
 double agreement(const RaySet& rays, const TraceCounts& ours, const EmbreeReference::Result& embree,
                  bool strict = false);
-// The same from the distances alone (no same-triangle rule): slightly lower on sliver scenes.
-double agreement(const RaySet& rays, const std::vector<float>& ours,
-                 const std::vector<float>& embree, bool strict = false);
 
 }  // namespace epobvh

@@ -43,9 +43,12 @@ void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* al
       ->default_str("overlap");
   cmd.add_option_function<std::string>(
          "--epo-weight", [&o](const std::string& s) { o.epo_depth_weight = s == "depth"; },
-         "epo: weight of a child's overlap: depth (depth-aware) or plain (c_i |X|)")
-      ->check(CLI::IsMember({"depth", "plain"}))
-      ->default_str("depth");
+         "epo: weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); default: "
+         "depth, plain with --spatial-splits")
+      ->check(CLI::IsMember({"depth", "plain"}));
+  cmd.add_flag_function(
+      "--no-unsplit", [&o](std::int64_t) { o.spatial_unsplit = false; },
+      "epo: no SBVH reference unsplitting (a straddling reference always goes to both sides)");
   cmd.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
   cmd.add_option("--seed", o.seed, "seed of everything random")->capture_default_str();
 }
@@ -75,10 +78,10 @@ std::string describe(const std::string& builder, const BuildOptions& o) {
   std::string s = fmt::format("{} max_leaf={} min_leaf={} bins={} c_t={} c_i={}", builder,
                               o.max_leaf, o.min_leaf, o.bins, o.cost.c_t, o.cost.c_i);
   if (builder != "epo") return s;
-  s += fmt::format(" alpha={} weight={}", o.alpha, o.epo_depth_weight ? "depth" : "plain");
+  s += fmt::format(" alpha={} weight={}", o.alpha, uses_depth_weight(o) ? "depth" : "plain");
   if (o.spatial_splits)
-    s += fmt::format(" spatial_budget={} spatial_overlap={}", o.spatial_budget,
-                     o.spatial_overlap_threshold);
+    s += fmt::format(" spatial_budget={} spatial_overlap={}{}", o.spatial_budget,
+                     o.spatial_overlap_threshold, o.spatial_unsplit ? "" : " no_unsplit");
   if (o.presplit_budget > 0)
     s += fmt::format(" presplit={} priority={}", o.presplit_budget,
                      o.presplit_by_overlap ? "overlap" : "area");

@@ -37,7 +37,8 @@ nlohmann::json to_json(const BuildOptions& o) {
           {"spatial_overlap", o.spatial_overlap_threshold},
           {"presplit_budget", o.presplit_budget},
           {"presplit_priority", o.presplit_by_overlap ? "overlap" : "area"},
-          {"epo_weight", o.epo_depth_weight ? "depth" : "plain"},
+          {"spatial_unsplit", o.spatial_unsplit},
+          {"epo_weight", uses_depth_weight(o) ? "depth" : "plain"},
           {"threads", o.threads},
           {"seed", o.seed}};
 }

@@ -65,7 +65,7 @@ Bvh run(const std::vector<Triangle>& triangles, const BuildOptions& o, EpoLog* l
   cost.cost = o.cost;
   cost.alpha = o.alpha;
   cost.scale = a_p > 0 ? double(root.area()) / a_p : 0.0;
-  cost.depth_weight = o.epo_depth_weight;
+  cost.depth_weight = uses_depth_weight(o);
   cost.max_leaf = o.max_leaf;
   cost.budget = o.spatial_splits ? o.spatial_budget * double(triangles.size()) : 0.0;
   cost.unique_refs = !o.spatial_splits && refs.size() == triangles.size();
@@ -74,6 +74,7 @@ Bvh run(const std::vector<Triangle>& triangles, const BuildOptions& o, EpoLog* l
   EpoSearch search{o.bins, &triangles, log};
   search.spatial = o.spatial_splits;
   search.overlap_threshold = o.spatial_overlap_threshold;
+  search.unsplit = o.spatial_unsplit;
   search.root_area = double(root.area());
   return TopDown<EpoCost, EpoSearch>(cost, search, {o.min_leaf, o.max_leaf})
       .build(std::move(refs), std::uint32_t(triangles.size()));

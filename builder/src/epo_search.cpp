@@ -208,10 +208,52 @@ void EpoSearch::find_spatial(const NodeInfo& node, const EpoCost& cost, const Ep
   }
 }
 
+namespace {
+
+using Straddler = std::pair<Reference, BoxSplit>;  // a reference and its pieces on both sides
+
+// SBVH reference unsplitting (Stich et al. 2009, sec. 4.4): a reference that crosses the plane
+// goes whole to one side when that costs less SAH than a piece on each. The paper's greedy pass:
+// each straddler is weighed against the sides as they stand after the ones before it. Where the
+// plane barely cuts a triangle this saves the reference and, often, box area.
+void place_straddlers(const std::vector<Straddler>& straddlers, bool unsplit,
+                      std::vector<Reference>& left, std::vector<Reference>& right) {
+  Boxf bl, br;
+  for (const Reference& r : left) bl.extend(r.bounds);
+  for (const Reference& r : right) br.extend(r.bounds);
+  for (const auto& [whole, piece] : straddlers) {
+    bl.extend(piece.left);
+    br.extend(piece.right);
+  }
+  double nl = double(left.size() + straddlers.size()),
+         nr = double(right.size() + straddlers.size());
+  auto area = [](const Boxf& b) { return double(b.area()); };
+  for (const auto& [whole, piece] : straddlers) {
+    const double split = area(bl) * nl + area(br) * nr;
+    const double to_left = area(Boxf(bl).extend(whole.bounds)) * nl + area(br) * (nr - 1);
+    const double to_right = area(bl) * (nl - 1) + area(Boxf(br).extend(whole.bounds)) * nr;
+    if (unsplit && to_left < split && to_left <= to_right) {
+      left.push_back(whole);
+      bl.extend(whole.bounds);
+      nr -= 1;
+    } else if (unsplit && to_right < split) {
+      right.push_back(whole);
+      br.extend(whole.bounds);
+      nl -= 1;
+    } else {
+      left.push_back({piece.left, whole.tri});
+      right.push_back({piece.right, whole.tri});
+    }
+  }
+}
+
+}  // namespace
+
 Children EpoSearch::partition_spatial(const NodeInfo& node, const Split& split) const {
   const int axis = split.axis;
   const float pos = split.pos;
   std::vector<Reference> left, right;
+  std::vector<Straddler> straddlers;
   for (const Reference& r : node.refs) {
     if (r.bounds.hi[axis] <= pos) {
       left.push_back(r);
@@ -219,10 +261,15 @@ Children EpoSearch::partition_spatial(const NodeInfo& node, const Split& split) 
       right.push_back(r);
     } else {
       const BoxSplit s = split_reference((*triangles)[r.tri], r.bounds, axis, pos);
-      if (!s.left.empty()) left.push_back({s.left, r.tri});
-      if (!s.right.empty()) right.push_back({s.right, r.tri});
+      if (!s.left.empty() && !s.right.empty())
+        straddlers.push_back({r, s});
+      else if (!s.left.empty())
+        left.push_back({s.left, r.tri});
+      else if (!s.right.empty())
+        right.push_back({s.right, r.tri});
     }
   }
+  place_straddlers(straddlers, unsplit, left, right);
   // Rounding can leave a side empty; the median split always makes progress.
   if (left.empty() || right.empty()) {
     const int a = node.centers.largest_axis();

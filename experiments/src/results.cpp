@@ -25,6 +25,7 @@ const std::vector<std::string>& result_columns() {
                                              "spatial_budget",
                                              "spatial_overlap",
                                              "presplit_budget",
+                                             "spatial_unsplit",
                                              "epo_depth_weight",
                                              "seed",
                                              "c_t",
@@ -77,7 +78,8 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["spatial_budget"] = o.spatial_budget;
     row["spatial_overlap"] = o.spatial_overlap_threshold;
     row["presplit_budget"] = o.presplit_budget;
-    row["epo_depth_weight"] = o.epo_depth_weight;
+    row["spatial_unsplit"] = o.spatial_unsplit;
+    row["epo_depth_weight"] = uses_depth_weight(o);
     row["seed"] = o.seed;
     row["c_t"] = o.cost.c_t;
     row["c_i"] = o.cost.c_i;

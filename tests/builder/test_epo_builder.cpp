@@ -51,12 +51,27 @@ TEST(EpoBuilder, PositiveAlphaChangesTheTree) {
   EXPECT_FALSE(build(t, "epo", epo_options(0.9)) == build(t, "sah", epo_options(0.9)));
 }
 
-// The modes of the builder: object splits, spatial splits, pre-splits, both.
+// The modes of the builder: object splits, spatial splits, pre-splits, both; and spatial splits
+// without reference unsplitting, with the other overlap weight.
 std::vector<BuildOptions> modes(double alpha) {
-  std::vector<BuildOptions> m(4, epo_options(alpha));
-  m[1].spatial_splits = m[3].spatial_splits = true;
+  std::vector<BuildOptions> m(5, epo_options(alpha));
+  m[1].spatial_splits = m[3].spatial_splits = m[4].spatial_splits = true;
   m[2].presplit_budget = m[3].presplit_budget = 0.3;
+  m[4].spatial_unsplit = false;
+  m[4].epo_depth_weight = true;
   return m;
+}
+
+// Whether some leaf lists one triangle twice (pieces of it that met there).
+bool leaf_repeats_a_triangle(const Bvh& bvh) {
+  for (const BvhNode& n : bvh.nodes) {
+    if (!n.is_leaf()) continue;
+    std::vector<std::uint32_t> tris(bvh.refs.begin() + n.index,
+                                    bvh.refs.begin() + n.index + n.count);
+    std::sort(tris.begin(), tris.end());
+    if (std::adjacent_find(tris.begin(), tris.end()) != tris.end()) return true;
+  }
+  return false;
 }
 
 TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
@@ -68,6 +83,7 @@ TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
           << kind << " spatial " << o.spatial_splits << " presplit " << o.presplit_budget;
       const double budget = (o.spatial_splits ? o.spatial_budget : 0) + o.presplit_budget;
       EXPECT_LE(double(bvh.refs.size()), (1 + budget) * double(t.size())) << kind;
+      EXPECT_FALSE(leaf_repeats_a_triangle(bvh)) << kind;
     }
   }
 }
@@ -89,12 +105,27 @@ TEST(EpoBuilder, SpatialBudgetBoundsTheReferences) {
   BuildOptions o = epo_options(0.5);
   o.spatial_splits = true;
   o.spatial_budget = 0.0;
+  o.epo_depth_weight = true;  // the object-split default
   // No budget, no spatial split: the object-split tree.
   EXPECT_TRUE(build(t, "epo", o) == build(t, "epo", epo_options(0.5)));
   o.spatial_budget = 0.05;
   const Bvh small = build(t, "epo", o);
   EXPECT_GT(small.refs.size(), t.size());
   EXPECT_LE(double(small.refs.size()), 1.05 * double(t.size()));
+}
+
+// Unsplitting keeps a straddling reference whole where that costs less SAH: fewer references
+// for the same budget, and a valid tree either way.
+TEST(EpoBuilder, UnsplittingSavesReferences) {
+  const auto t = scene("tilted", 4000);
+  BuildOptions o = epo_options(0.25);
+  o.spatial_splits = true;
+  const Bvh with = build(t, "epo", o);
+  o.spatial_unsplit = false;
+  const Bvh without = build(t, "epo", o);
+  EXPECT_LT(with.refs.size(), without.refs.size());
+  EXPECT_GT(with.refs.size(), t.size());
+  EXPECT_EQ(validate(without, t), std::vector<std::string>{});
 }
 
 // Two clusters (tessellated unit cubes, 8 units apart) and one large slanted triangle

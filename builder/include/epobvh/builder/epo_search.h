@@ -33,6 +33,7 @@ struct EpoSearch {
   bool spatial = false;
   double overlap_threshold = 1e-5;  // of root_area
   double root_area = 0;
+  bool unsplit = true;
 
   int bins_for(std::size_t n) const { return BinnedSearch{bins}.bins_for(n); }
 

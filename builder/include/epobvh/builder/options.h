@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "epobvh/core/cost.h"
 
@@ -13,20 +14,29 @@ struct BuildOptions {
   int max_leaf = 4;    // --max-leaf: a leaf never holds more references
   int min_leaf = 1;    // --min-leaf: nodes this small become leaves without a split search
   int bins = 32;       // --bins
-  // --alpha: the EPO weight of the `epo` builder's split cost. 0.25 is the measured default for
-  // object splits (docs/results.md: never above `sah` on the scenes measured); 0.5 is better with
-  // --spatial-splits. 0 gives exactly the `sah` tree.
+  // --alpha: the EPO weight of the `epo` builder's split cost, 0.25 measured best with and without
+  // spatial splits (docs/results.md). 0 gives exactly the `sah` tree.
   double alpha = 0.25;
   // The `epo` builder's splitting (docs/builder.md). Budgets are extra references as a fraction
   // of the triangle count.
-  bool spatial_splits = false;              // --spatial-splits
-  double spatial_budget = 0.5;              // --spatial-budget
+  bool spatial_splits = false;  // --spatial-splits
+  // --spatial-budget. Children share what is left by their sizes, so about half of it is spent:
+  // 0.9 keeps the trees measured within 1.5 references per triangle.
+  double spatial_budget = 0.9;
   double spatial_overlap_threshold = 1e-5;  // --spatial-overlap: SBVH's alpha, of A(root)
+  bool spatial_unsplit = true;              // --no-unsplit turns SBVH reference unsplitting off
   double presplit_budget = 0.0;             // --presplit BUDGET
   bool presplit_by_overlap = true;          // --presplit-priority overlap|area
-  bool epo_depth_weight = true;             // --epo-weight depth|plain
+  // --epo-weight depth|plain; unset: depth with object splits only, plain with spatial splits
+  // (docs/results.md: plain weights explode the SAH of object splits, pay with spatial ones).
+  std::optional<bool> epo_depth_weight;
   int threads = 0;         // --threads: 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // --seed
 };
+
+// The weight the `epo` builder uses: the option, or its default for the splitting chosen.
+inline bool uses_depth_weight(const BuildOptions& o) {
+  return o.epo_depth_weight.value_or(!o.spatial_splits);
+}
 
 }  // namespace epobvh

@@ -14,6 +14,7 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -66,6 +67,7 @@ class TopDown {
       return leaf(info, out);
     Children children = split ? search_.partition(info, *split) : median_partition(info);
     auto [left_state, right_state] = cost_.child_states(info, state, children);
+    state = State{};  // handed down: free it while the subtrees are built
     return n >= kParallelSize ? parallel_children(info, children, std::move(left_state),
                                                   std::move(right_state), out)
                               : serial_children(info, children, std::move(left_state),
@@ -77,10 +79,13 @@ class TopDown {
     return partition_by_rank(info, m.axis, m.rank);
   }
 
+  // Pieces of one triangle that meet in a leaf become one reference: a ray tests it once.
   static BvhNode leaf(const NodeInfo& info, Subtree& out) {
     const auto first = std::uint32_t(out.refs.size());
-    for (const Reference& r : info.refs) out.refs.push_back(r.tri);
-    return {info.bounds, first, std::uint32_t(info.size())};
+    for (const Reference& r : info.refs)
+      if (std::find(out.refs.begin() + first, out.refs.end(), r.tri) == out.refs.end())
+        out.refs.push_back(r.tri);
+    return {info.bounds, first, std::uint32_t(out.refs.size() - first)};
   }
 
   BvhNode serial_children(const NodeInfo& info, const Children& c, State ls, State rs,

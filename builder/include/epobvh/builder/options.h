@@ -20,10 +20,13 @@ struct BuildOptions {
   // The `epo` builder's splitting (docs/builder.md). Budgets are extra references as a fraction
   // of the triangle count.
   bool spatial_splits = false;  // --spatial-splits
-  // --spatial-budget. Children share what is left by their sizes, so about half of it is spent:
-  // 0.9 keeps the trees measured within 1.5 references per triangle.
-  double spatial_budget = 0.9;
-  double spatial_overlap_threshold = 1e-5;  // --spatial-overlap: SBVH's alpha, of A(root)
+  // --spatial-budget: at most this many extra references per triangle. Children share what is
+  // left by their sizes, so about half of it is spent: 1.0 kept every measured tree within 1.5
+  // references per triangle (docs/results.md); 0.5 bounds them by 1.5 on any scene.
+  double spatial_budget = 1.0;
+  // --spatial-overlap: SBVH's alpha, of A(root). 1e-4 rather than SBVH's 1e-5: the budget goes
+  // to the nodes whose children overlap the most (docs/results.md, table 2).
+  double spatial_overlap_threshold = 1e-4;
   bool spatial_unsplit = true;              // --no-unsplit turns SBVH reference unsplitting off
   double presplit_budget = 0.0;             // --presplit BUDGET
   bool presplit_by_overlap = true;          // --presplit-priority overlap|area

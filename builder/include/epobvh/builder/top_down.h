@@ -14,7 +14,6 @@
 
 #include <tbb/parallel_invoke.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -79,13 +78,10 @@ class TopDown {
     return partition_by_rank(info, m.axis, m.rank);
   }
 
-  // Pieces of one triangle that meet in a leaf become one reference: a ray tests it once.
   static BvhNode leaf(const NodeInfo& info, Subtree& out) {
     const auto first = std::uint32_t(out.refs.size());
-    for (const Reference& r : info.refs)
-      if (std::find(out.refs.begin() + first, out.refs.end(), r.tri) == out.refs.end())
-        out.refs.push_back(r.tri);
-    return {info.bounds, first, std::uint32_t(out.refs.size() - first)};
+    for (const Reference& r : info.refs) out.refs.push_back(r.tri);
+    return {info.bounds, first, std::uint32_t(info.size())};
   }
 
   BvhNode serial_children(const NodeInfo& info, const Children& c, State ls, State rs,

@@ -7,7 +7,7 @@
 //
 // A config is a builder name, or epo:KEY=VALUE,... with keys alpha, spatial (0/1), presplit
 // (budget), priority (overlap/area), budget (spatial budget), overlap (spatial overlap
-// threshold), weight (depth/plain), unsplit (0/1). Default configs: sah, sweep,
+// threshold), weight (depth/plain), unsplit (0/1), maxrefs (cap). Default configs: sah, sweep,
 // embree-medium, embree-high and epo at alpha 0.25, 0.5, 0.75. Default scenes: builtin:room.
 
 #include <fmt/format.h>
@@ -82,6 +82,8 @@ std::string configure(const std::string& config, BuildOptions& o) {
       o.presplit_by_overlap = v != "area";
     else if (k == "weight")
       o.epo_depth_weight = v != "plain";
+    else if (k == "maxrefs")
+      o.max_refs = std::stod(v);
     else if (k == "unsplit")
       o.spatial_unsplit = v == "1";
     else

@@ -31,6 +31,9 @@ void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* al
                  "epo: try spatial splits where the children overlap more than this fraction of "
                  "A(root)")
       ->capture_default_str();
+  cmd.add_option("--max-refs", o.max_refs,
+                 "epo: with spatial splits, at most this many references per triangle (0: no cap)")
+      ->capture_default_str();
   cmd.add_option("--presplit", o.presplit_budget,
                  "epo: pre-split triangles up to this many extra references (fraction of the "
                  "triangles)")
@@ -80,8 +83,9 @@ std::string describe(const std::string& builder, const BuildOptions& o) {
   if (builder != "epo") return s;
   s += fmt::format(" alpha={} weight={}", o.alpha, uses_depth_weight(o) ? "depth" : "plain");
   if (o.spatial_splits)
-    s += fmt::format(" spatial_budget={} spatial_overlap={}{}", o.spatial_budget,
-                     o.spatial_overlap_threshold, o.spatial_unsplit ? "" : " no_unsplit");
+    s += fmt::format(" spatial_budget={} spatial_overlap={} max_refs={}{}", o.spatial_budget,
+                     o.spatial_overlap_threshold, o.max_refs,
+                     o.spatial_unsplit ? "" : " no_unsplit");
   if (o.presplit_budget > 0)
     s += fmt::format(" presplit={} priority={}", o.presplit_budget,
                      o.presplit_by_overlap ? "overlap" : "area");

@@ -38,6 +38,7 @@ nlohmann::json to_json(const BuildOptions& o) {
           {"presplit_budget", o.presplit_budget},
           {"presplit_priority", o.presplit_by_overlap ? "overlap" : "area"},
           {"spatial_unsplit", o.spatial_unsplit},
+          {"max_refs", o.max_refs},
           {"epo_weight", uses_depth_weight(o) ? "depth" : "plain"},
           {"threads", o.threads},
           {"seed", o.seed}};

@@ -73,6 +73,8 @@ void check(const BuildOptions& o) {
     bad("--spatial-budget", o.spatial_budget, "must be in [0, 4]");
   if (!(o.spatial_overlap_threshold >= 0 && o.spatial_overlap_threshold <= 1))
     bad("--spatial-overlap", o.spatial_overlap_threshold, "must be in [0, 1]");
+  if (!(o.max_refs == 0 || (o.max_refs >= 1 && o.max_refs <= 8)))
+    bad("--max-refs", o.max_refs, "must be 0 (no cap) or in [1, 8]");
   if (!(o.presplit_budget >= 0 && o.presplit_budget <= 4))
     bad("--presplit", o.presplit_budget, "must be in [0, 4]");
   if (o.threads < 0) bad("--threads", o.threads, "must be >= 0 (0: all cores)");

@@ -1,5 +1,8 @@
 #include "epobvh/builder/epo_builder.h"
 
+#include <algorithm>
+#include <memory>
+
 #include "epobvh/builder/epo_cost.h"
 #include "epobvh/builder/epo_presplit.h"
 #include "epobvh/builder/epo_search.h"
@@ -53,12 +56,15 @@ void collect(const Bvh& bvh, const EpoLog& log, const BuildOptions& o, double a_
   s.references = bvh.refs.size();
 }
 
-Bvh run(const std::vector<Triangle>& triangles, const BuildOptions& o, EpoLog* log, double a_p) {
-  std::vector<Reference> refs =
-      o.presplit_budget > 0
-          ? presplit(triangles, o.presplit_budget,
-                     o.presplit_by_overlap ? PresplitPriority::overlap : PresplitPriority::area)
-          : make_references(triangles);
+std::vector<Reference> initial_references(const std::vector<Triangle>& triangles,
+                                          const BuildOptions& o) {
+  if (o.presplit_budget == 0) return make_references(triangles);
+  return presplit(triangles, o.presplit_budget,
+                  o.presplit_by_overlap ? PresplitPriority::overlap : PresplitPriority::area);
+}
+
+Bvh run(const std::vector<Triangle>& triangles, std::vector<Reference> refs, const BuildOptions& o,
+        EpoLog* log, double a_p) {
   Boxf root;
   for (const Reference& r : refs) root.extend(r.bounds);
   EpoCost cost;
@@ -80,18 +86,39 @@ Bvh run(const std::vector<Triangle>& triangles, const BuildOptions& o, EpoLog* l
       .build(std::move(refs), std::uint32_t(triangles.size()));
 }
 
+// The spatial budget is shared between children by their sizes, so a tree spends about half of
+// it (docs/builder.md), and a cap on the references needs a budget above what the cap leaves. A
+// tree over the cap is built again with the budget scaled by allowance / spent; after three such
+// tries the budget becomes the allowance itself, which no tree can exceed. Every try is
+// deterministic, so the result is too.
+Bvh capped(const std::vector<Triangle>& triangles, const BuildOptions& options, double a_p,
+           std::unique_ptr<EpoLog>& log) {
+  const std::vector<Reference> refs = initial_references(triangles, options);
+  const double n = double(triangles.size()), start = double(refs.size());
+  const double allowance = std::max(0.0, options.max_refs * n - start);
+  BuildOptions o = options;
+  for (int attempt = 0;; ++attempt) {
+    if (log) log = std::make_unique<EpoLog>();
+    Bvh bvh = run(triangles, refs, o, log.get(), a_p);
+    const double spent = double(bvh.refs.size()) - start;
+    if (!o.spatial_splits || o.max_refs == 0 || spent <= allowance) return bvh;
+    o.spatial_budget = attempt < 3 ? o.spatial_budget * allowance / spent : allowance / n;
+  }
+}
+
 }  // namespace
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options) {
-  return run(triangles, options, nullptr, total_area(triangles));
+  std::unique_ptr<EpoLog> none;
+  return capped(triangles, options, total_area(triangles), none);
 }
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
               EpoBuildStats& stats) {
   const double a_p = total_area(triangles);
-  EpoLog log;
-  Bvh bvh = run(triangles, options, &log, a_p);
-  collect(bvh, log, options, a_p, stats);
+  auto log = std::make_unique<EpoLog>();
+  Bvh bvh = capped(triangles, options, a_p, log);
+  collect(bvh, *log, options, a_p, stats);
   return bvh;
 }
 

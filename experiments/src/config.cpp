@@ -46,6 +46,7 @@ const std::vector<Param>& params() {
        [](BuildOptions& o, double v) { o.spatial_overlap_threshold = v; }},
       {"presplit_budget", "--presplit", Kind::number,
        [](BuildOptions& o, double v) { o.presplit_budget = v; }},
+      {"max_refs", "--max-refs", Kind::number, [](BuildOptions& o, double v) { o.max_refs = v; }},
       {"spatial_unsplit", "--no-unsplit", Kind::boolean,
        [](BuildOptions& o, double v) { o.spatial_unsplit = v != 0; }},
       {"epo_depth_weight", "--epo-weight", Kind::boolean,
@@ -307,11 +308,11 @@ std::string TreeSpec::canonical() const {
   const BuildOptions& o = options;
   return fmt::format(
       "builder={};max_leaf={};min_leaf={};bins={};alpha={};spatial_splits={};spatial_budget={};"
-      "spatial_overlap={};spatial_unsplit={};presplit_budget={};epo_depth_weight={};seed={};"
-      "c_t={};c_i={}",
+      "spatial_overlap={};max_refs={};spatial_unsplit={};presplit_budget={};epo_depth_weight={};"
+      "seed={};c_t={};c_i={}",
       builder, o.max_leaf, o.min_leaf, o.bins, o.alpha, o.spatial_splits, o.spatial_budget,
-      o.spatial_overlap_threshold, o.spatial_unsplit, o.presplit_budget, uses_depth_weight(o),
-      o.seed, o.cost.c_t, o.cost.c_i);
+      o.spatial_overlap_threshold, o.max_refs, o.spatial_unsplit, o.presplit_budget,
+      uses_depth_weight(o), o.seed, o.cost.c_t, o.cost.c_i);
 }
 
 const std::vector<std::string>& grid_parameters() {

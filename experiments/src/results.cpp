@@ -26,6 +26,7 @@ const std::vector<std::string>& result_columns() {
                                              "spatial_overlap",
                                              "presplit_budget",
                                              "spatial_unsplit",
+                                             "max_refs",
                                              "epo_depth_weight",
                                              "seed",
                                              "c_t",
@@ -79,6 +80,7 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["spatial_overlap"] = o.spatial_overlap_threshold;
     row["presplit_budget"] = o.presplit_budget;
     row["spatial_unsplit"] = o.spatial_unsplit;
+    row["max_refs"] = o.max_refs;
     row["epo_depth_weight"] = uses_depth_weight(o);
     row["seed"] = o.seed;
     row["c_t"] = o.cost.c_t;

@@ -27,9 +27,12 @@ struct BuildOptions {
   // --spatial-overlap: SBVH's alpha, of A(root). 1e-4 rather than SBVH's 1e-5: the budget goes
   // to the nodes whose children overlap the most (docs/results.md, table 2).
   double spatial_overlap_threshold = 1e-4;
-  bool spatial_unsplit = true;              // --no-unsplit turns SBVH reference unsplitting off
-  double presplit_budget = 0.0;             // --presplit BUDGET
-  bool presplit_by_overlap = true;          // --presplit-priority overlap|area
+  // --max-refs: with spatial splits, at most this many references per triangle in the tree
+  // (issue 5's bound); a tree over it is rebuilt with a smaller budget. 0: no cap.
+  double max_refs = 1.5;
+  bool spatial_unsplit = true;      // --no-unsplit turns SBVH reference unsplitting off
+  double presplit_budget = 0.0;     // --presplit BUDGET
+  bool presplit_by_overlap = true;  // --presplit-priority overlap|area
   // --epo-weight depth|plain; unset: depth with object splits only, plain with spatial splits
   // (docs/results.md: plain weights explode the SAH of object splits, pay with spatial ones).
   std::optional<bool> epo_depth_weight;

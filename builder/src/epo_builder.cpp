@@ -31,9 +31,27 @@ std::vector<std::uint32_t> subtree_sizes(const Bvh& bvh) {
   return n;
 }
 
-void collect(const Bvh& bvh, const EpoLog& log, const BuildOptions& o, double a_p,
-             EpoBuildStats& s) {
-  const auto sizes = subtree_sizes(bvh);
+// Pieces of one pre-split triangle that end in one leaf become one reference there, so a ray tests
+// the triangle once (1.4% of the references of conference at --presplit 0.2). The recursion's
+// log is keyed by the node sizes it saw, so this runs after the sizes are taken.
+void merge_repeated_references(Bvh& bvh) {
+  std::vector<std::uint32_t> refs;
+  refs.reserve(bvh.refs.size());
+  for (BvhNode& n : bvh.nodes) {
+    if (!n.is_leaf()) continue;
+    const auto first = std::uint32_t(refs.size());
+    for (std::uint32_t i = n.index; i < n.index + n.count; ++i)
+      if (std::find(refs.begin() + first, refs.end(), bvh.refs[i]) == refs.end())
+        refs.push_back(bvh.refs[i]);
+    n.index = first;
+    n.count = std::uint32_t(refs.size()) - first;
+  }
+  bvh.refs = std::move(refs);
+}
+
+// `sizes`: the reference counts under every node as the recursion saw them (the log's keys).
+void collect(const Bvh& bvh, const std::vector<std::uint32_t>& sizes, const EpoLog& log,
+             const BuildOptions& o, double a_p, EpoBuildStats& s) {
   const auto exact = log.exact(), est = log.estimates();
   s.node_area.assign(bvh.nodes.size(), 0.0);
   s.node_estimate.assign(bvh.nodes.size(), 0.0);
@@ -110,7 +128,9 @@ Bvh capped(const std::vector<Triangle>& triangles, const BuildOptions& options, 
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options) {
   std::unique_ptr<EpoLog> none;
-  return capped(triangles, options, total_area(triangles), none);
+  Bvh bvh = capped(triangles, options, total_area(triangles), none);
+  if (options.presplit_budget > 0) merge_repeated_references(bvh);
+  return bvh;
 }
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
@@ -118,7 +138,9 @@ Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& option
   const double a_p = total_area(triangles);
   auto log = std::make_unique<EpoLog>();
   Bvh bvh = capped(triangles, options, a_p, log);
-  collect(bvh, *log, options, a_p, stats);
+  const auto sizes = subtree_sizes(bvh);
+  if (options.presplit_budget > 0) merge_repeated_references(bvh);
+  collect(bvh, sizes, *log, options, a_p, stats);
   return bvh;
 }
 

@@ -62,6 +62,18 @@ std::vector<BuildOptions> modes(double alpha) {
   return m;
 }
 
+// Whether some leaf lists one triangle twice (pieces of it that met there).
+bool leaf_repeats_a_triangle(const Bvh& bvh) {
+  for (const BvhNode& n : bvh.nodes) {
+    if (!n.is_leaf()) continue;
+    std::vector<std::uint32_t> tris(bvh.refs.begin() + n.index,
+                                    bvh.refs.begin() + n.index + n.count);
+    std::sort(tris.begin(), tris.end());
+    if (std::adjacent_find(tris.begin(), tris.end()) != tris.end()) return true;
+  }
+  return false;
+}
+
 TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
   for (const std::string& kind : builtin_scene_kinds()) {
     const auto t = scene(kind, 800);
@@ -71,6 +83,7 @@ TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
           << kind << " spatial " << o.spatial_splits << " presplit " << o.presplit_budget;
       const double budget = (o.spatial_splits ? o.spatial_budget : 0) + o.presplit_budget;
       EXPECT_LE(double(bvh.refs.size()), (1 + budget) * double(t.size())) << kind;
+      EXPECT_FALSE(leaf_repeats_a_triangle(bvh)) << kind;
     }
   }
 }
@@ -208,10 +221,15 @@ TEST(EpoPresplit, CutsTheSpanningTriangleAndLowersEpo) {
 // The foreign lists make each node's overlap exact: per node and summed, against the EPO walk of
 // metrics/epo.h, which shares no code with the builder beyond the clipping kernel.
 TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
-  for (const char* kind : {"room", "soup", "tilted"}) {
+  BuildOptions presplit = epo_options(0.5);
+  presplit.presplit_budget = 0.3;  // pieces that meet in a leaf are merged after the build
+  for (const auto& [kind, o] : {std::pair{"room", epo_options(0.5)},
+                                {"soup", epo_options(0.5)},
+                                {"tilted", epo_options(0.5)},
+                                {"room", presplit}}) {
     const auto t = scene(kind);
     EpoBuildStats stats;
-    const Bvh bvh = build_epo(t, epo_options(0.5), stats);
+    const Bvh bvh = build_epo(t, o, stats);
     const EpoResult exact = epo(bvh, t);
     ASSERT_EQ(stats.node_area.size(), bvh.nodes.size());
     for (std::size_t i = 0; i < bvh.nodes.size(); ++i)

@@ -1,6 +1,7 @@
 #include "epobvh/builder/epo_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "epobvh/builder/epo_cost.h"
@@ -106,7 +107,8 @@ Bvh run(const std::vector<Triangle>& triangles, std::vector<Reference> refs, con
 
 // The spatial budget is shared between children by their sizes, so a tree spends about half of
 // it (docs/builder.md), and a cap on the references needs a budget above what the cap leaves. A
-// tree over the cap is built again with the budget scaled by allowance / spent; after three such
+// tree over the cap is built again with the budget scaled by allowance / spent (and 3% less per
+// try); after three such
 // tries the budget becomes the allowance itself, which no tree can exceed. Every try is
 // deterministic, so the result is too.
 Bvh capped(const std::vector<Triangle>& triangles, const BuildOptions& options, double a_p,
@@ -120,7 +122,10 @@ Bvh capped(const std::vector<Triangle>& triangles, const BuildOptions& options, 
     Bvh bvh = run(triangles, refs, o, log.get(), a_p);
     const double spent = double(bvh.refs.size()) - start;
     if (!o.spatial_splits || o.max_refs == 0 || spent <= allowance) return bvh;
-    o.spatial_budget = attempt < 3 ? o.spatial_budget * allowance / spent : allowance / n;
+    // Spending is not proportional to the budget: aim 3% lower at every try.
+    o.spatial_budget = attempt < 3
+                           ? o.spatial_budget * allowance / spent * std::pow(0.97, attempt + 1)
+                           : allowance / n;
   }
 }
 

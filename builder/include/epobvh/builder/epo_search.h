@@ -31,7 +31,7 @@ struct EpoSearch {
   const std::vector<Triangle>* triangles = nullptr;
   EpoLog* log = nullptr;  // optional: records the chosen splits' estimates
   bool spatial = false;
-  double overlap_threshold = 1e-4;  // of root_area
+  double overlap_threshold = 1e-5;  // of root_area
   double root_area = 0;
   bool unsplit = true;
 

@@ -24,9 +24,9 @@ struct BuildOptions {
   // left by their sizes, so about half of it is spent: 1.0 kept every measured tree within 1.5
   // references per triangle (docs/results.md); 0.5 bounds them by 1.5 on any scene.
   double spatial_budget = 1.0;
-  // --spatial-overlap: SBVH's alpha, of A(root). 1e-4 rather than SBVH's 1e-5: the budget goes
-  // to the nodes whose children overlap the most (docs/results.md, table 2).
-  double spatial_overlap_threshold = 1e-4;
+  // --spatial-overlap: SBVH's alpha, of A(root), SBVH's value (1e-4 helps tilted, hurts the
+  // large scenes: docs/results.md, table 2).
+  double spatial_overlap_threshold = 1e-5;
   // --max-refs: with spatial splits, at most this many references per triangle in the tree
   // (issue 5's bound); a tree over it is rebuilt with a smaller budget. 0: no cap.
   double max_refs = 1.5;

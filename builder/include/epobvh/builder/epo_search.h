@@ -12,7 +12,8 @@
 // into the bins it crosses with split_reference (exact clipping). A spatial split's children share
 // the straddling triangles, so neither side's box holds surface of the sibling that is not its own
 // (its overlap estimate is est(F_P, B_X) alone), and it is taken only within the node's budget of
-// extra references (EpoState::budget).
+// extra references (EpoState::budget). Applying it, a straddling reference may go whole to one
+// side (SBVH's reference unsplitting, `unsplit`).
 
 #include <optional>
 #include <vector>

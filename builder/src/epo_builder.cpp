@@ -8,29 +8,11 @@
 #include "epobvh/builder/epo_presplit.h"
 #include "epobvh/builder/epo_search.h"
 #include "epobvh/builder/top_down.h"
-#include "epobvh/core/parallel.h"
+#include "epobvh/core/scene.h"
 
 namespace epobvh {
 
 namespace {
-
-double total_area(const std::vector<Triangle>& t) {
-  return deterministic_sum<double>(t.size(), 16384, [&](std::size_t b, std::size_t e) {
-    double s = 0;
-    for (std::size_t i = b; i < e; ++i) s += t[i].area();
-    return s;
-  });
-}
-
-// Reference counts under every node (leaves before their ancestors: children follow parents).
-std::vector<std::uint32_t> subtree_sizes(const Bvh& bvh) {
-  std::vector<std::uint32_t> n(bvh.nodes.size(), 0);
-  for (std::size_t i = bvh.nodes.size(); i-- > 0;) {
-    const BvhNode& x = bvh.nodes[i];
-    n[i] = x.is_leaf() ? x.count : n[x.left()] + n[x.right()];
-  }
-  return n;
-}
 
 // Pieces of one pre-split triangle that end in one leaf become one reference there, so a ray tests
 // the triangle once (1.4% of the references of conference at --presplit 0.2). The recursion's

@@ -39,4 +39,14 @@ std::vector<std::uint32_t> depths(const Bvh& bvh) {
   return d;
 }
 
+std::vector<std::uint32_t> subtree_sizes(const Bvh& bvh) {
+  // Children come after their parent: one backward pass sees them first.
+  std::vector<std::uint32_t> n(bvh.nodes.size(), 0);
+  for (std::size_t i = bvh.nodes.size(); i-- > 0;) {
+    const BvhNode& x = bvh.nodes[i];
+    n[i] = x.is_leaf() ? x.count : n[x.left()] + n[x.right()];
+  }
+  return n;
+}
+
 }  // namespace epobvh

@@ -6,7 +6,7 @@
 namespace epobvh {
 
 double total_area(const std::vector<Triangle>& triangles) {
-  return deterministic_sum<double>(triangles.size(), 1 << 16, [&](std::size_t b, std::size_t e) {
+  return deterministic_sum<double>(triangles.size(), 16384, [&](std::size_t b, std::size_t e) {
     double s = 0;
     for (std::size_t i = b; i < e; ++i) s += triangles[i].area();
     return s;

@@ -71,15 +71,6 @@ Bvh build_with(const std::vector<Triangle>& t, EmbreeQuality q, int threads, int
   return build(t, name(q), o);
 }
 
-std::vector<std::uint32_t> subtree_refs(const Bvh& bvh) {
-  std::vector<std::uint32_t> n(bvh.nodes.size(), 0);
-  for (std::size_t i = bvh.nodes.size(); i-- > 0;) {
-    const BvhNode& node = bvh.nodes[i];
-    n[i] = node.is_leaf() ? node.count : n[node.left()] + n[node.right()];
-  }
-  return n;
-}
-
 TEST(EmbreeBuilder, EveryQualityGivesAValidTree) {
   for (const NamedScene& s : scenes())
     for (EmbreeQuality q : kQualities) {
@@ -122,7 +113,7 @@ TEST(EmbreeBuilder, LeavesRespectMaxLeaf) {
       // The Morton builder makes a leaf exactly when a node holds at most minLeafSize
       // primitives, so an inner node must hold more than max_leaf: with minLeafSize 1 passed
       // through, every leaf would hold one triangle and this would fail for max_leaf > 1.
-      const std::vector<std::uint32_t> under = subtree_refs(bvh);
+      const std::vector<std::uint32_t> under = subtree_sizes(bvh);
       for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
         if (!bvh.nodes[i].is_leaf()) {
           ASSERT_GT(under[i], std::uint32_t(max_leaf)) << "node " << i;
@@ -134,7 +125,7 @@ TEST(EmbreeBuilder, MinLeafMakesSmallNodesLeaves) {
   const std::vector<Triangle>& t = room();
   for (EmbreeQuality q : {EmbreeQuality::medium, EmbreeQuality::high}) {
     const Bvh bvh = build_with(t, q, 2, 8, 6);
-    const std::vector<std::uint32_t> under = subtree_refs(bvh);
+    const std::vector<std::uint32_t> under = subtree_sizes(bvh);
     for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
       if (!bvh.nodes[i].is_leaf()) {
         ASSERT_GT(under[i], 6u) << name(q) << " node " << i;

@@ -87,16 +87,6 @@ std::vector<Triangle> room() {
   return t;
 }
 
-// Number of references below every node.
-std::vector<std::uint64_t> subtree_counts(const Bvh& bvh) {
-  std::vector<std::uint64_t> c(bvh.nodes.size(), 0);
-  for (std::size_t i = bvh.nodes.size(); i-- > 0;) {
-    const BvhNode& n = bvh.nodes[i];
-    c[i] = n.is_leaf() ? n.count : c[n.left()] + c[n.right()];
-  }
-  return c;
-}
-
 BuildOptions options(int threads = 0) {
   BuildOptions o;
   o.threads = threads;
@@ -174,10 +164,10 @@ TEST(SahBuilders, LeavesFollowTheTerminationRule) {
   const BuildOptions o = options();
   for (const char* name : kBuilders) {
     const Bvh bvh = build(t, name, o);
-    const std::vector<std::uint64_t> count = subtree_counts(bvh);
+    const std::vector<std::uint32_t> count = subtree_sizes(bvh);
     for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
       const BvhNode& n = bvh.nodes[i];
-      if (n.is_leaf() || count[i] > std::uint64_t(o.max_leaf)) continue;
+      if (n.is_leaf() || count[i] > std::uint32_t(o.max_leaf)) continue;
       ASSERT_NE(std::string(name), "median") << "median split a node of " << count[i];
       const double a = n.bounds.area();
       const double split =
@@ -252,7 +242,7 @@ TEST(SahBuilders, SweepMatchesBruteForceOnTinyScenes) {
     EXPECT_NEAR(sah(bvh, o.cost), brute.tree_sah(ids) / root_area, 1e-9 * sah(bvh, o.cost))
         << "seed " << seed << ", " << n << " triangles";
     if (!bvh.root().is_leaf()) {
-      const std::vector<std::uint64_t> count = subtree_counts(bvh);
+      const std::vector<std::uint32_t> count = subtree_sizes(bvh);
       const BvhNode& l = bvh.nodes[bvh.root().left()];
       const BvhNode& r = bvh.nodes[bvh.root().right()];
       const double root_split = o.cost.c_t * root_area +

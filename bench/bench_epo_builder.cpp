@@ -22,6 +22,7 @@
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/epo_builder.h"
+#include "epobvh/builder/sah_builders.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/epo.h"
@@ -74,8 +75,8 @@ std::string configure(const std::string& config, BuildOptions& o) {
       o.spatial_splits = v == "1";
     else if (k == "presplit")
       o.presplit_budget = std::stod(v);
-    else if (k == "budget")
-      o.spatial_budget = std::stod(v);
+    else if (k == "price")
+      o.spatial_price = std::stod(v);
     else if (k == "overlap")
       o.spatial_overlap_threshold = std::stod(v);
     else if (k == "priority")
@@ -113,9 +114,13 @@ void bench_scene(const std::string& spec, const Args& a) {
     o.threads = a.threads;
     const std::string builder = configure(config, o);
     EpoBuildStats stats;
+    SpatialBuildStats spatial;
     const auto t0 = std::chrono::steady_clock::now();
-    const Bvh bvh = builder == "epo" ? build_epo(tris, o, stats) : build(tris, builder, o);
+    const Bvh bvh = builder == "epo"    ? build_epo(tris, o, stats)
+                    : builder == "sbvh" ? build_sbvh(tris, o, &spatial)
+                                        : build(tris, builder, o);
     const double build_s = seconds_since(t0);
+    if (builder == "epo") spatial = {stats.builds, stats.spatial_price};
     const EpoResult e = epo(bvh, tris);
     const Traverser tree(bvh, tris);
     double cost[2] = {0, 0};
@@ -126,10 +131,13 @@ void bench_scene(const std::string& spec, const Args& a) {
         builder == "epo" ? fmt::format("{:.3f}", stats.estimated_epo) : std::string("-");
     const std::string ratio =
         high_diffuse > 0 ? fmt::format("{:.3f}", cost[0] / high_diffuse) : std::string("-");
-    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f | %.2f | %.2f | %.2f | %s |\n", name.c_str(),
+    const std::string builds = spatial.builds > 1 ? fmt::format(" ({} builds, price {:.3g})",
+                                                                spatial.builds, spatial.price)
+                                                  : std::string();
+    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f%s | %.2f | %.2f | %.2f | %s |\n", name.c_str(),
                 config.c_str(), sah(bvh, o.cost), e.epo, estimate.c_str(),
-                double(bvh.refs.size()) / double(tris.size()), build_s, cost[0], cost[1],
-                ratio.c_str());
+                double(bvh.refs.size()) / double(tris.size()), builds.c_str(), build_s, cost[0],
+                cost[1], ratio.c_str());
     std::fflush(stdout);
   }
 }

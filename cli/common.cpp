@@ -24,8 +24,8 @@ void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* al
     cmd.add_option("--alpha", o.alpha, "EPO weight of the epo builder's split cost")
         ->capture_default_str();
   cmd.add_flag("--spatial-splits", o.spatial_splits, "epo: EPO-aware spatial splits (SBVH)");
-  cmd.add_option("--spatial-budget", o.spatial_budget,
-                 "epo: extra references from spatial splits, as a fraction of the triangles")
+  cmd.add_option("--spatial-price", o.spatial_price,
+                 "sbvh, epo: what an added reference must save, in units of c_i A(root) / N")
       ->capture_default_str();
   cmd.add_option("--spatial-overlap", o.spatial_overlap_threshold,
                  "epo: try spatial splits where the children overlap more than this fraction of "
@@ -83,7 +83,7 @@ std::string describe(const std::string& builder, const BuildOptions& o) {
   if (builder != "epo") return s;
   s += fmt::format(" alpha={} weight={}", o.alpha, uses_depth_weight(o) ? "depth" : "plain");
   if (o.spatial_splits)
-    s += fmt::format(" spatial_budget={} spatial_overlap={} max_refs={}{}", o.spatial_budget,
+    s += fmt::format(" spatial_price={} spatial_overlap={} max_refs={}{}", o.spatial_price,
                      o.spatial_overlap_threshold, o.max_refs,
                      o.spatial_unsplit ? "" : " no_unsplit");
   if (o.presplit_budget > 0)

@@ -33,7 +33,7 @@ nlohmann::json to_json(const BuildOptions& o) {
           {"c_i", o.cost.c_i},
           {"alpha", o.alpha},
           {"spatial_splits", o.spatial_splits},
-          {"spatial_budget", o.spatial_budget},
+          {"spatial_price", o.spatial_price},
           {"spatial_overlap", o.spatial_overlap_threshold},
           {"presplit_budget", o.presplit_budget},
           {"presplit_priority", o.presplit_by_overlap ? "overlap" : "area"},

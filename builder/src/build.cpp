@@ -31,6 +31,8 @@ const std::vector<Entry>& registry() {
       {{"sah", "binned SAH, object splits (ours)"}, build_binned_sah},
       {{"sweep", "full-sweep SAH over every object split on all axes (ours)"}, build_sweep_sah},
       {{"median", "object median on the longest axis (ours)"}, build_median},
+      {{"sbvh", "binned SAH with spatial splits (SBVH, Stich et al. 2009; ours)"},
+       [](const std::vector<Triangle>& t, const BuildOptions& o) { return build_sbvh(t, o); }},
       {{"embree-low", "Embree rtcBuildBVH LOW: Morton"}, embree<EmbreeQuality::low>},
       {{"embree-medium", "Embree rtcBuildBVH MEDIUM: binned SAH"}, embree<EmbreeQuality::medium>},
       {{"embree-high", "Embree rtcBuildBVH HIGH: SAH with spatial splits"},
@@ -69,8 +71,8 @@ void check(const BuildOptions& o) {
   if (!(o.cost.c_t > 0) || !std::isfinite(o.cost.c_t)) bad("--ct", o.cost.c_t, "must be > 0");
   if (!(o.cost.c_i > 0) || !std::isfinite(o.cost.c_i)) bad("--ci", o.cost.c_i, "must be > 0");
   if (!(o.alpha >= 0 && o.alpha <= 1)) bad("--alpha", o.alpha, "must be in [0, 1]");
-  if (!(o.spatial_budget >= 0 && o.spatial_budget <= 4))
-    bad("--spatial-budget", o.spatial_budget, "must be in [0, 4]");
+  if (!(o.spatial_price >= 0 && o.spatial_price <= 1e6))
+    bad("--spatial-price", o.spatial_price, "must be in [0, 1e6]");
   if (!(o.spatial_overlap_threshold >= 0 && o.spatial_overlap_threshold <= 1))
     bad("--spatial-overlap", o.spatial_overlap_threshold, "must be in [0, 1]");
   if (!(o.max_refs == 0 || (o.max_refs >= 1 && o.max_refs <= 8)))

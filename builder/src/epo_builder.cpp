@@ -2,21 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 
 #include "epobvh/builder/epo_cost.h"
 #include "epobvh/builder/epo_presplit.h"
-#include "epobvh/builder/epo_search.h"
+#include "epobvh/builder/sah_builders.h"
+#include "epobvh/builder/spatial_search.h"
 #include "epobvh/builder/top_down.h"
+#include "epobvh/core/parallel.h"
 #include "epobvh/core/scene.h"
+#include "spatial_build.h"
 
 namespace epobvh {
 
 namespace {
 
+// Notes every node's exact and estimated overlap where the recursion makes it.
+struct EpoObserver {
+  struct Record {
+    double area = 0, estimate = 0;
+    std::size_t foreign = 0;
+  };
+  Record record(const NodeInfo&, const EpoState& s) const {
+    return {s.foreign_area, s.estimate, s.foreign.size()};
+  }
+};
+using Records = std::vector<EpoObserver::Record>;
+
 // Pieces of one pre-split triangle that end in one leaf become one reference there, so a ray tests
-// the triangle once (1.4% of the references of conference at --presplit 0.2). The recursion's
-// log is keyed by the node sizes it saw, so this runs after the sizes are taken.
+// the triangle once.
 void merge_repeated_references(Bvh& bvh) {
   std::vector<std::uint32_t> refs;
   refs.reserve(bvh.refs.size());
@@ -32,19 +45,19 @@ void merge_repeated_references(Bvh& bvh) {
   bvh.refs = std::move(refs);
 }
 
-// `sizes`: the reference counts under every node as the recursion saw them (the log's keys).
-void collect(const Bvh& bvh, const std::vector<std::uint32_t>& sizes, const EpoLog& log,
-             const BuildOptions& o, double a_p, EpoBuildStats& s) {
-  const auto exact = log.exact(), est = log.estimates();
+// The statistics from the records, with the weights C_n of the finished tree. The records belong
+// to the recursion's nodes, whose leaf sizes are the tree's before merge_repeated_references.
+void collect(const Bvh& bvh, const Records& records, const BuildOptions& o, double a_p,
+             EpoBuildStats& s) {
   s.node_area.assign(bvh.nodes.size(), 0.0);
   s.node_estimate.assign(bvh.nodes.size(), 0.0);
   s.exact_epo = s.estimated_epo = 0;
-  for (std::size_t i = 1; i < bvh.nodes.size(); ++i) {
+  s.foreign_entries = 0;
+  for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
     const BvhNode& n = bvh.nodes[i];
-    const EpoLog::Entry* x = find_entry(exact, n.bounds, sizes[i]);
-    const EpoLog::Entry* e = find_entry(est, n.bounds, sizes[i]);
-    s.node_area[i] = x ? x->value : 0.0;
-    s.node_estimate[i] = e ? e->value : s.node_area[i];
+    s.node_area[i] = records[i].area;
+    s.node_estimate[i] = records[i].estimate;
+    s.foreign_entries += records[i].foreign;
     const double c = n.is_leaf() ? o.cost.c_i * n.count : o.cost.c_t;
     s.exact_epo += c * s.node_area[i];
     s.estimated_epo += c * s.node_estimate[i];
@@ -53,7 +66,6 @@ void collect(const Bvh& bvh, const std::vector<std::uint32_t>& sizes, const EpoL
     s.exact_epo /= a_p;
     s.estimated_epo /= a_p;
   }
-  s.foreign_entries = log.foreign_entries();
   s.references = bvh.refs.size();
 }
 
@@ -64,70 +76,69 @@ std::vector<Reference> initial_references(const std::vector<Triangle>& triangles
                   o.presplit_by_overlap ? PresplitPriority::overlap : PresplitPriority::area);
 }
 
-Bvh run(const std::vector<Triangle>& triangles, std::vector<Reference> refs, const BuildOptions& o,
-        EpoLog* log, double a_p) {
-  Boxf root;
-  for (const Reference& r : refs) root.extend(r.bounds);
+EpoCost make_cost(const std::vector<Triangle>& triangles, const std::vector<double>& areas,
+                  const BuildOptions& o, double root_area, double a_p, bool unique) {
   EpoCost cost;
-  cost.cost = o.cost;
+  cost.sah = SahCost{o.cost};
   cost.alpha = o.alpha;
-  cost.scale = a_p > 0 ? double(root.area()) / a_p : 0.0;
+  cost.scale = a_p > 0 ? root_area / a_p : 0.0;
   cost.depth_weight = uses_depth_weight(o);
   cost.max_leaf = o.max_leaf;
-  cost.budget = o.spatial_splits ? o.spatial_budget * double(triangles.size()) : 0.0;
-  cost.unique_refs = !o.spatial_splits && refs.size() == triangles.size();
+  cost.bins = o.bins;
+  cost.unique_refs = unique;
   cost.triangles = &triangles;
-  cost.log = log;
-  EpoSearch search{o.bins, &triangles, log};
-  search.spatial = o.spatial_splits;
-  search.overlap_threshold = o.spatial_overlap_threshold;
-  search.unsplit = o.spatial_unsplit;
-  search.root_area = double(root.area());
-  return TopDown<EpoCost, EpoSearch>(cost, search, {o.min_leaf, o.max_leaf})
-      .build(std::move(refs), std::uint32_t(triangles.size()));
+  cost.areas = &areas;
+  return cost;
 }
 
-// The spatial budget is shared between children by their sizes, so a tree spends about half of
-// it (docs/builder.md), and a cap on the references needs a budget above what the cap leaves. A
-// tree over the cap is built again with the budget scaled by allowance / spent (and 3% less per
-// try); after three such
-// tries the budget becomes the allowance itself, which no tree can exceed. Every try is
-// deterministic, so the result is too.
-Bvh capped(const std::vector<Triangle>& triangles, const BuildOptions& options, double a_p,
-           std::unique_ptr<EpoLog>& log) {
-  const std::vector<Reference> refs = initial_references(triangles, options);
-  const double n = double(triangles.size()), start = double(refs.size());
-  const double allowance = std::max(0.0, options.max_refs * n - start);
-  BuildOptions o = options;
-  for (int attempt = 0;; ++attempt) {
-    if (log) log = std::make_unique<EpoLog>();
-    Bvh bvh = run(triangles, refs, o, log.get(), a_p);
-    const double spent = double(bvh.refs.size()) - start;
-    if (!o.spatial_splits || o.max_refs == 0 || spent <= allowance) return bvh;
-    // Spending is not proportional to the budget: aim 3% lower at every try.
-    o.spatial_budget = attempt < 3
-                           ? o.spatial_budget * allowance / spent * std::pow(0.97, attempt + 1)
-                           : allowance / n;
-  }
+template <typename Search>
+Bvh run(const EpoCost& cost, Search search, const BuildOptions& o, std::vector<Reference> refs,
+        std::size_t triangles, Records& records) {
+  return TopDown<EpoCost, Search, EpoObserver>(cost, std::move(search), {o.min_leaf, o.max_leaf})
+      .build(std::move(refs), std::uint32_t(triangles), &records);
+}
+
+Bvh build(const std::vector<Triangle>& triangles, const BuildOptions& o, double a_p,
+          Records& records, EpoBuildStats& stats) {
+  std::vector<Reference> refs = initial_references(triangles, o);
+  const double root_area = double(bounds_of(refs).area());
+  const bool unique = !o.spatial_splits && refs.size() == triangles.size();
+  std::vector<double> areas(triangles.size());
+  parallel_chunks(triangles.size(), 16384, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) areas[i] = triangles[i].area();
+  });
+  const EpoCost cost = make_cost(triangles, areas, o, root_area, a_p, unique);
+  const BinnedSearch<EpoCost> object{o.bins};
+  if (!o.spatial_splits) return run(cost, object, o, std::move(refs), triangles.size(), records);
+  const std::size_t n = triangles.size(), start = refs.size();
+  const double allowance =
+      o.max_refs == 0 ? INFINITY : std::max(0.0, o.max_refs * double(n) - double(start));
+  const double unit = detail::absolute_price(1.0, o.cost.c_i, root_area, n);
+  auto attempt = [&](double price, SpatialLog* log) {
+    SpatialSearch<EpoCost> search{object, spatial_options(o, price), root_area, &triangles, log};
+    return run(cost, search, o, refs, n, records);
+  };
+  double price = 0;
+  Bvh bvh = detail::capped_spatial_build(o.spatial_price * unit, allowance, start, attempt,
+                                         &stats.builds, &price);
+  stats.spatial_price = price / unit;
+  return bvh;
 }
 
 }  // namespace
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options) {
-  std::unique_ptr<EpoLog> none;
-  Bvh bvh = capped(triangles, options, total_area(triangles), none);
-  if (options.presplit_budget > 0) merge_repeated_references(bvh);
-  return bvh;
+  EpoBuildStats stats;
+  return build_epo(triangles, options, stats);
 }
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
               EpoBuildStats& stats) {
   const double a_p = total_area(triangles);
-  auto log = std::make_unique<EpoLog>();
-  Bvh bvh = capped(triangles, options, a_p, log);
-  const auto sizes = subtree_sizes(bvh);
+  Records records;
+  Bvh bvh = build(triangles, options, a_p, records, stats);
   if (options.presplit_budget > 0) merge_repeated_references(bvh);
-  collect(bvh, sizes, *log, options, a_p, stats);
+  collect(bvh, records, options, a_p, stats);
   return bvh;
 }
 

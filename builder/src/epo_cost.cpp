@@ -2,26 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
+#include "epobvh/builder/binned_search.h"
 #include "epobvh/core/clip.h"
 #include "epobvh/core/parallel.h"
 
 namespace epobvh {
 
 namespace {
-
-auto key(const EpoLog::Entry& e) {
-  return std::make_tuple(e.bounds.lo.x, e.bounds.lo.y, e.bounds.lo.z, e.bounds.hi.x, e.bounds.hi.y,
-                         e.bounds.hi.z, e.size);
-}
-
-std::vector<EpoLog::Entry> sorted(std::vector<EpoLog::Entry> v) {
-  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-    return key(a) < key(b) || (key(a) == key(b) && a.value < b.value);
-  });
-  return v;
-}
 
 // The triangles of `refs` in increasing order, each once (a node may hold several pieces of one
 // triangle after pre-splitting).
@@ -33,105 +21,226 @@ std::vector<std::uint32_t> triangles_of(std::span<const Reference> refs) {
   return t;
 }
 
+void grids(const Boxf& b, int h, SlabGrid* grid) {
+  for (int k = 0; k < 3; ++k) grid[k] = SlabGrid(b.lo[k], b.hi[k], h);
+}
+
+// Adds a triangle's (or a clipped piece's) histograms on the three axes through add(k, slab, a).
+template <typename Add>
+void triangle_slabs3(const Triangle& t, double area, const SlabGrid* grid, Add&& add) {
+  for (int k = 0; k < 3; ++k)
+    triangle_slabs(t.v0[k], t.v1[k], t.v2[k], area, grid[k],
+                   [&](int s, double a) { add(k, s, a); });
+}
+template <typename Add>
+void polygon_slabs3(const Polygon& p, const SlabGrid* grid, Add&& add) {
+  for (int k = 0; k < 3; ++k) polygon_slabs(p, k, grid[k], [&](int s, double a) { add(k, s, a); });
+}
+
+// est(T, B): T's area times the fractions of it in B's range on each axis.
+double estimate(const Slabs3& t, int h, const SlabGrid* grid, const Boxf& b) {
+  if (b.empty() || !(t.area > 0)) return 0.0;
+  double est = t.area;
+  for (int k = 0; k < 3 && est > 0; ++k)
+    est *= slab_range(t.axis(k, h), grid[k], b.lo[k], b.hi[k]) / t.area;
+  return est;
+}
+
+// Whether triangle t (bounds tb) can have positive area in box b, which its bounds overlap: not
+// where the overlap is a plane that t crosses (a crossing triangle meets a plane in a segment);
+// a triangle lying in that plane keeps its area (boxes are closed).
+bool may_have_area(const Boxf& tb, const Boxf& b) {
+  for (int k = 0; k < 3; ++k)
+    if ((tb.lo[k] == b.hi[k] || tb.hi[k] == b.lo[k]) && tb.lo[k] < tb.hi[k]) return false;
+  return true;
+}
+
+// A chunk of a foreign list: its triangles and their histograms.
+struct ForeignPart {
+  std::vector<ForeignTriangle> list;
+  Slabs3 slabs;
+};
+
 }  // namespace
 
-void EpoLog::add_estimate(const Boxf& b, std::size_t size, double v) {
-  std::lock_guard lock(m_);
-  estimates_.push_back({b, std::uint32_t(size), v});
+int EpoCost::slabs_for(std::size_t n) const {
+  return alpha > 0 ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
 }
 
-void EpoLog::add_exact(const Boxf& b, std::size_t size, double v, std::size_t foreign) {
-  std::lock_guard lock(m_);
-  exact_.push_back({b, std::uint32_t(size), v});
-  foreign_total_ += foreign;
+EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins) const {
+  EpoContext ctx;
+  if (!(alpha > 0)) return ctx;
+  ctx.h = std::min(node_bins, kMaxSlabs);
+  grids(node.bounds, ctx.h, ctx.grid);
+  ctx.foreign.area = s.foreign_area;
+  if (s.h == ctx.h) {  // handed down on this node's grid
+    ctx.foreign = s.foreign_slabs;
+    return ctx;
+  }
+  const Boxd box(node.bounds);
+  for (const ForeignTriangle& f : s.foreign)
+    polygon_slabs3(clip((*triangles)[f.tri], box), ctx.grid,
+                   [&](int k, int i, double a) { ctx.foreign.v[std::size_t(k * ctx.h + i)] += a; });
+  return ctx;
 }
 
-std::vector<EpoLog::Entry> EpoLog::estimates() const {
-  std::lock_guard lock(m_);
-  return sorted(estimates_);
+EpoItem EpoCost::measure(const Context& ctx, const Reference& r) const {
+  EpoItem item;
+  item.box = r.bounds;
+  if (ctx.h == 0) return item;
+  // A reference to a whole triangle needs no clipping, and no look-up of the triangle on an axis
+  // where it lies in one slab; a piece (after a spatial split or a pre-split) is the triangle
+  // clipped to the reference's box.
+  const Triangle& t = (*triangles)[r.tri];
+  const bool whole = unique_refs || r.bounds.contains(t.bounds());
+  Polygon piece;
+  if (!whole) piece = clip(t, Boxd(r.bounds));
+  item.area = whole ? (*areas)[r.tri] : piece.area();
+  if (!(item.area > 0)) return item;
+  for (int k = 0; k < 3; ++k) {
+    item.s0[k] = ctx.grid[k].slab(r.bounds.lo[k]);
+    item.n[k] = ctx.grid[k].slab(r.bounds.hi[k]) - item.s0[k] + 1;
+    if (item.n[k] == 1) {
+      item.v[k][0] = item.area;
+      continue;
+    }
+    std::fill_n(item.v[k], item.n[k], 0.0);
+    auto add = [&](int s, double a) {
+      item.v[k][std::clamp(s - item.s0[k], 0, item.n[k] - 1)] += a;
+    };
+    if (whole)
+      triangle_slabs(t.v0[k], t.v1[k], t.v2[k], item.area, ctx.grid[k], add);
+    else
+      polygon_slabs(piece, k, ctx.grid[k], add);
+  }
+  return item;
 }
 
-std::vector<EpoLog::Entry> EpoLog::exact() const {
-  std::lock_guard lock(m_);
-  return sorted(exact_);
+void EpoCost::add(const Context& ctx, Bin& b, const Item& item) const {
+  b.SahBin::add(item.box);
+  b.slabs.area += item.area;
+  for (int k = 0; k < 3; ++k) {
+    double* dst = b.slabs.v.data() + k * ctx.h + item.s0[k];
+    for (int i = 0; i < item.n[k]; ++i) dst[i] += item.v[k][i];
+  }
 }
 
-const EpoLog::Entry* find_entry(const std::vector<EpoLog::Entry>& v, const Boxf& b,
-                                std::uint32_t size) {
-  const EpoLog::Entry probe{b, size, -INFINITY};
-  auto it = std::lower_bound(v.begin(), v.end(), probe, [](const auto& x, const auto& y) {
-    return key(x) < key(y) || (key(x) == key(y) && x.value < y.value);
-  });
-  return it != v.end() && key(*it) == key(probe) ? &*it : nullptr;
+void EpoCost::merge(const Context& ctx, Bin& b, const Bin& o) const {
+  b.SahBin::merge(o);
+  b.slabs.area += o.slabs.area;
+  for (int i = 0; i < 3 * ctx.h; ++i) b.slabs.v[std::size_t(i)] += o.slabs.v[std::size_t(i)];
+}
+
+std::pair<double, double> EpoCost::overlaps(const Context& ctx, const Bin& l, const Bin& r) const {
+  if (ctx.h == 0) return {0.0, 0.0};
+  const Boxf both = intersect(l.box, r.box);
+  return {estimate(ctx.foreign, ctx.h, ctx.grid, l.box) + estimate(r.slabs, ctx.h, ctx.grid, both),
+          estimate(ctx.foreign, ctx.h, ctx.grid, r.box) + estimate(l.slabs, ctx.h, ctx.grid, both)};
 }
 
 double EpoCost::weight(std::size_t n) const {
-  const double leaf = cost.c_i * double(n);
+  const double leaf = sah.cost.c_i * double(n);
   if (!depth_weight || n <= std::size_t(max_leaf)) return leaf;
-  const double path = cost.c_t * (1 + 2 * std::log2(double(n) / max_leaf)) + cost.c_i * max_leaf;
+  const double path =
+      sah.cost.c_t * (1 + 2 * std::log2(double(n) / max_leaf)) + sah.cost.c_i * max_leaf;
   return std::min(leaf, path);
 }
 
+namespace {
+
+// A candidate of a child's foreign list: a triangle and the bounds of the part of it that can lie
+// in the child's box (the piece in the parent's box, or the triangle's box).
+struct Candidate {
+  std::uint32_t tri;
+  Boxf piece;
+};
+
+std::vector<Candidate> foreign_candidates(const EpoState& parent, const NodeInfo& child,
+                                          const NodeInfo& sibling, bool unique) {
+  std::vector<Candidate> cand;
+  cand.reserve(parent.foreign.size() + sibling.size());
+  for (const ForeignTriangle& f : parent.foreign)
+    if (f.piece.overlaps(child.bounds)) cand.push_back({f.tri, f.piece});
+  if (unique) {
+    // A reference's box is its triangle's.
+    for (const Reference& r : sibling.refs)
+      if (r.bounds.overlaps(child.bounds)) cand.push_back({r.tri, r.bounds});
+    return cand;
+  }
+  // In reference order, as in the unique case, so that a tree without duplicated references is
+  // the same bits either way. A piece's box may not hold all of the triangle that reaches into the
+  // child's box, so the whole triangle is the candidate.
+  const std::vector<std::uint32_t> mine = triangles_of(child.refs),
+                                   theirs = triangles_of(sibling.refs);
+  std::vector<char> taken(theirs.size(), 0);
+  for (const Reference& r : sibling.refs) {
+    const auto k =
+        std::size_t(std::lower_bound(theirs.begin(), theirs.end(), r.tri) - theirs.begin());
+    if (taken[k] || std::binary_search(mine.begin(), mine.end(), r.tri)) continue;
+    taken[k] = 1;
+    cand.push_back({r.tri, Boxf{}});
+  }
+  return cand;
+}
+
+}  // namespace
+
 EpoState child_foreign(const std::vector<Triangle>& triangles, const EpoState& parent,
-                       const NodeInfo& child, const NodeInfo& sibling, bool unique) {
+                       const NodeInfo& child, const NodeInfo& sibling, bool unique, int h) {
   // Candidates: the parent's foreign triangles, then the sibling's outside Q(child) (for object
   // splits the sides share no triangle; spatial splits put straddling triangles on both).
-  std::vector<std::uint32_t> cand;
-  cand.reserve(parent.foreign.size() + sibling.size());
-  for (const ForeignTriangle& f : parent.foreign) cand.push_back(f.tri);
-  if (unique) {
-    for (const Reference& r : sibling.refs) cand.push_back(r.tri);
-  } else {
-    // In reference order, as in the unique case, so that a tree without duplicated references
-    // is the same bits either way.
-    const std::vector<std::uint32_t> mine = triangles_of(child.refs),
-                                     theirs = triangles_of(sibling.refs);
-    std::vector<char> taken(theirs.size(), 0);
-    for (const Reference& r : sibling.refs) {
-      const auto k =
-          std::size_t(std::lower_bound(theirs.begin(), theirs.end(), r.tri) - theirs.begin());
-      if (taken[k] || std::binary_search(mine.begin(), mine.end(), r.tri)) continue;
-      taken[k] = 1;
-      cand.push_back(r.tri);
-    }
-  }
-
-  const Boxd box(child.bounds);
-  auto scan = [&](std::size_t b, std::size_t e, std::vector<ForeignTriangle>& out) {
-    for (std::size_t i = b; i < e; ++i) {
-      const Triangle& t = triangles[cand[i]];
-      if (!t.bounds().overlaps(child.bounds)) continue;
-      const double a = clipped_area(t, box);
-      if (a > 0) out.push_back({cand[i], a});
-    }
-  };
+  const std::vector<Candidate> cand = foreign_candidates(parent, child, sibling, unique);
   EpoState s;
-  constexpr std::size_t kChunk = 4096;
-  if (cand.size() <= 2 * kChunk) {
-    scan(0, cand.size(), s.foreign);
-  } else {
-    std::vector<std::vector<ForeignTriangle>> part((cand.size() + kChunk - 1) / kChunk);
-    parallel_chunks(cand.size(), kChunk,
-                    [&](std::size_t b, std::size_t e) { scan(b, e, part[b / kChunk]); });
-    for (const auto& p : part) s.foreign.insert(s.foreign.end(), p.begin(), p.end());
-  }
+  s.h = h;
+  SlabGrid grid[3];
+  if (h > 0) grids(child.bounds, h, grid);
+  const Boxd box(child.bounds);
+  auto scan = [&](std::size_t b, std::size_t e) {
+    ForeignPart out;
+    for (std::size_t i = b; i < e; ++i) {
+      const Triangle& t = triangles[cand[i].tri];
+      const Boxf tb = cand[i].piece.empty() ? t.bounds() : cand[i].piece;
+      if (!tb.overlaps(child.bounds) || !may_have_area(t.bounds(), child.bounds)) continue;
+      auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
+      if (child.bounds.contains(t.bounds())) {
+        const double a = t.area();
+        if (!(a > 0)) continue;
+        out.list.push_back({cand[i].tri, a, t.bounds()});
+        if (h > 0) triangle_slabs3(t, a, grid, add);
+      } else {
+        const Polygon p = clip(t, box);
+        const double a = p.area();
+        if (!(a > 0)) continue;
+        out.list.push_back({cand[i].tri, a, round_outward(p.bounds())});
+        if (h > 0) polygon_slabs3(p, grid, add);
+      }
+    }
+    return out;
+  };
+  ForeignPart all = parallel_reduce(
+      cand.size(), 4096, ForeignPart{}, scan, [](ForeignPart& acc, ForeignPart&& p) {
+        if (acc.list.empty()) {
+          acc.list = std::move(p.list);
+        } else {
+          acc.list.insert(acc.list.end(), p.list.begin(), p.list.end());
+        }
+        for (std::size_t i = 0; i < acc.slabs.v.size(); ++i) acc.slabs.v[i] += p.slabs.v[i];
+      });
+  s.foreign = std::move(all.list);
+  s.foreign_slabs = all.slabs;
   for (const ForeignTriangle& f : s.foreign) s.foreign_area += f.area;
+  s.foreign_slabs.area = s.foreign_area;
   return s;
 }
 
-std::pair<EpoState, EpoState> EpoCost::child_states(const NodeInfo& node, const State& s,
-                                                    const Children& c) const {
+std::pair<EpoState, EpoState> EpoCost::child_states(
+    const NodeInfo&, const State& s, const Children& c,
+    const std::optional<std::pair<Note, Note>>& notes) const {
   std::pair<EpoState, EpoState> r;
-  r.first = child_foreign(*triangles, s, c.left, c.right, unique_refs);
-  r.second = child_foreign(*triangles, s, c.right, c.left, unique_refs);
-  const double nl = double(c.left.size()), nr = double(c.right.size());
-  const double left = std::max(0.0, s.budget - (nl + nr - double(node.size())));
-  r.first.budget = left * nl / (nl + nr);
-  r.second.budget = left - r.first.budget;
-  if (log) {
-    log->add_exact(c.left.bounds, c.left.size(), r.first.foreign_area, r.first.foreign.size());
-    log->add_exact(c.right.bounds, c.right.size(), r.second.foreign_area, r.second.foreign.size());
-  }
+  r.first = child_foreign(*triangles, s, c.left, c.right, unique_refs, slabs_for(c.left.size()));
+  r.second = child_foreign(*triangles, s, c.right, c.left, unique_refs, slabs_for(c.right.size()));
+  r.first.estimate = notes ? notes->first : r.first.foreign_area;
+  r.second.estimate = notes ? notes->second : r.second.foreign_area;
   return r;
 }
 

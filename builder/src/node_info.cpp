@@ -10,7 +10,7 @@ struct Bounds {
   Boxf bounds, centers;
 };
 
-Bounds bounds_of(std::span<const Reference> refs) {
+Bounds bounds_and_centers(std::span<const Reference> refs) {
   Bounds b;
   for (const Reference& r : refs) {
     b.bounds.extend(r.bounds);
@@ -22,20 +22,13 @@ Bounds bounds_of(std::span<const Reference> refs) {
 }  // namespace
 
 NodeInfo make_node_info(std::span<Reference> refs, int depth) {
-  constexpr std::size_t kChunk = 32768;
-  Bounds b;
-  if (refs.size() <= kChunk) {
-    b = bounds_of(refs);
-  } else {
-    std::vector<Bounds> partial((refs.size() + kChunk - 1) / kChunk);
-    parallel_chunks(refs.size(), kChunk, [&](std::size_t s, std::size_t e) {
-      partial[s / kChunk] = bounds_of(refs.subspan(s, e - s));
-    });
-    for (const Bounds& p : partial) {
-      b.bounds.extend(p.bounds);
-      b.centers.extend(p.centers);
-    }
-  }
+  const Bounds b = parallel_reduce(
+      refs.size(), 32768, Bounds{},
+      [&](std::size_t s, std::size_t e) { return bounds_and_centers(refs.subspan(s, e - s)); },
+      [](Bounds& acc, Bounds&& p) {
+        acc.bounds.extend(p.bounds);
+        acc.centers.extend(p.centers);
+      });
   return {refs, b.bounds, b.centers, depth};
 }
 

@@ -12,4 +12,15 @@ std::vector<Reference> make_references(const std::vector<Triangle>& triangles) {
   return refs;
 }
 
+Boxf bounds_of(std::span<const Reference> refs) {
+  return parallel_reduce(
+      refs.size(), 32768, Boxf{},
+      [&](std::size_t b, std::size_t e) {
+        Boxf box;
+        for (const Reference& r : refs.subspan(b, e - b)) box.extend(r.bounds);
+        return box;
+      },
+      [](Boxf& acc, Boxf&& part) { acc.extend(part); });
+}
+
 }  // namespace epobvh

@@ -93,9 +93,6 @@ PolygonSplit split(const Polygon& p, int axis, double pos) {
   return s;
 }
 
-namespace {
-
-// The smallest float box that contains a double box.
 Boxf round_outward(const Boxd& b) {
   if (b.empty()) return {};
   Boxf r;
@@ -108,8 +105,6 @@ Boxf round_outward(const Boxd& b) {
   }
   return r;
 }
-
-}  // namespace
 
 BoxSplit split_reference(const Triangle& t, const Boxf& b, int axis, float pos) {
   const PolygonSplit s = split(clip(t, Boxd(b)), axis, pos);

@@ -40,8 +40,8 @@ const std::vector<Param>& params() {
       {"alpha", "--alpha", Kind::number, [](BuildOptions& o, double v) { o.alpha = v; }},
       {"spatial_splits", "--spatial-splits", Kind::boolean,
        [](BuildOptions& o, double v) { o.spatial_splits = v != 0; }},
-      {"spatial_budget", "--spatial-budget", Kind::number,
-       [](BuildOptions& o, double v) { o.spatial_budget = v; }},
+      {"spatial_price", "--spatial-price", Kind::number,
+       [](BuildOptions& o, double v) { o.spatial_price = v; }},
       {"spatial_overlap", "--spatial-overlap", Kind::number,
        [](BuildOptions& o, double v) { o.spatial_overlap_threshold = v; }},
       {"presplit_budget", "--presplit", Kind::number,
@@ -307,10 +307,10 @@ HeatmapConfig read_heatmap(const std::string& file, const toml::table& t,
 std::string TreeSpec::canonical() const {
   const BuildOptions& o = options;
   return fmt::format(
-      "builder={};max_leaf={};min_leaf={};bins={};alpha={};spatial_splits={};spatial_budget={};"
+      "builder={};max_leaf={};min_leaf={};bins={};alpha={};spatial_splits={};spatial_price={};"
       "spatial_overlap={};max_refs={};spatial_unsplit={};presplit_budget={};epo_depth_weight={};"
       "seed={};c_t={};c_i={}",
-      builder, o.max_leaf, o.min_leaf, o.bins, o.alpha, o.spatial_splits, o.spatial_budget,
+      builder, o.max_leaf, o.min_leaf, o.bins, o.alpha, o.spatial_splits, o.spatial_price,
       o.spatial_overlap_threshold, o.max_refs, o.spatial_unsplit, o.presplit_budget,
       uses_depth_weight(o), o.seed, o.cost.c_t, o.cost.c_i);
 }

@@ -22,7 +22,7 @@ const std::vector<std::string>& result_columns() {
                                              "bins",
                                              "alpha",
                                              "spatial_splits",
-                                             "spatial_budget",
+                                             "spatial_price",
                                              "spatial_overlap",
                                              "presplit_budget",
                                              "spatial_unsplit",
@@ -76,7 +76,7 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["bins"] = o.bins;
     row["alpha"] = o.alpha;
     row["spatial_splits"] = o.spatial_splits;
-    row["spatial_budget"] = o.spatial_budget;
+    row["spatial_price"] = o.spatial_price;
     row["spatial_overlap"] = o.spatial_overlap_threshold;
     row["presplit_budget"] = o.presplit_budget;
     row["spatial_unsplit"] = o.spatial_unsplit;

@@ -1,5 +1,5 @@
-// The `epo` builder (issue 5): alpha 0 gives the `sah` tree, trees are valid and the same for any
-// thread count, the chopped histograms against direct clipping, and the overlap the builder
+// The `epo` builder: alpha 0 gives the `sah` tree, trees are valid and the same for any
+// thread count, the closed-form area histograms against clipping, and the overlap the builder
 // handed down against metrics/epo.h's exact EPO.
 
 #include <fmt/format.h>
@@ -81,8 +81,8 @@ TEST(EpoBuilder, ValidOnEveryBuiltinSceneInEveryMode) {
       const Bvh bvh = build(t, "epo", o);
       EXPECT_EQ(validate(bvh, t), std::vector<std::string>{})
           << kind << " spatial " << o.spatial_splits << " presplit " << o.presplit_budget;
-      const double budget = (o.spatial_splits ? o.spatial_budget : 0) + o.presplit_budget;
-      EXPECT_LE(double(bvh.refs.size()), (1 + budget) * double(t.size())) << kind;
+      const double cap = o.spatial_splits ? o.max_refs : 1 + o.presplit_budget;
+      EXPECT_LE(double(bvh.refs.size()), cap * double(t.size())) << kind;
       EXPECT_FALSE(leaf_repeats_a_triangle(bvh)) << kind;
     }
   }
@@ -100,34 +100,43 @@ TEST(EpoBuilder, SameTreeForAnyThreadCount) {
   }
 }
 
-TEST(EpoBuilder, SpatialBudgetBoundsTheReferences) {
+// The price of a reference rations the spatial splits: an infinite price gives the object-split
+// tree, a lower price spends more references.
+TEST(EpoBuilder, SpatialPriceRationsTheReferences) {
   const auto t = scene("tilted", 4000);
   BuildOptions o = epo_options(0.5);
   o.spatial_splits = true;
-  o.spatial_budget = 0.0;
+  o.max_refs = 0;
   o.epo_depth_weight = true;  // the object-split default
-  // No budget, no spatial split: the object-split tree.
+  o.spatial_price = 1e6;
   EXPECT_TRUE(build(t, "epo", o) == build(t, "epo", epo_options(0.5)));
-  o.spatial_budget = 0.05;
-  const Bvh small = build(t, "epo", o);
-  EXPECT_GT(small.refs.size(), t.size());
-  EXPECT_LE(double(small.refs.size()), 1.05 * double(t.size()));
+  std::size_t last = t.size();
+  for (double price : {100.0, 10.0, 1.0, 0.0}) {
+    o.spatial_price = price;
+    const Bvh b = build(t, "epo", o);
+    EXPECT_GE(b.refs.size(), last) << price;
+    last = b.refs.size();
+  }
+  EXPECT_GT(double(last), 1.05 * double(t.size()));
 }
 
-// --max-refs holds whatever the budget: a tree over the cap is rebuilt with less of it.
+// --max-refs holds whatever the price: a tree over the cap is built again at a higher price.
 TEST(EpoBuilder, MaxRefsCapsTheReferences) {
   const auto t = scene("tilted", 4000);
   BuildOptions o = epo_options(0.25);
   o.spatial_splits = true;
-  o.spatial_budget = 2.0;
+  o.spatial_price = 0;
   o.max_refs = 0;
   const Bvh free = build(t, "epo", o);
   ASSERT_GT(double(free.refs.size()), 1.1 * double(t.size()));
   for (double cap : {1.1, 1.02}) {
     o.max_refs = cap;
-    const Bvh capped = build(t, "epo", o);
+    EpoBuildStats stats;
+    const Bvh capped = build_epo(t, o, stats);
     EXPECT_LE(double(capped.refs.size()), cap * double(t.size())) << cap;
     EXPECT_GT(capped.refs.size(), t.size()) << cap;
+    EXPECT_GT(stats.builds, 1) << cap;
+    EXPECT_GT(stats.spatial_price, 0) << cap;
     EXPECT_EQ(validate(capped, t), std::vector<std::string>{}) << cap;
   }
   o.max_refs = double(free.refs.size()) / double(t.size());  // not exceeded: the same tree
@@ -243,26 +252,47 @@ TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
   }
 }
 
-// A triangle chopped into slabs: each slab's area against the triangle clipped to the slab's box.
-TEST(EpoSlabs, ChopMatchesClipping) {
+// A triangle's area per slab in closed form, and a clipped piece's by its fan, against the
+// triangle clipped to each slab's box.
+TEST(EpoSlabs, ClosedFormMatchesClipping) {
   const Triangle t{{0.1f, 0.0f, 0.0f}, {2.9f, 0.5f, 1.0f}, {1.3f, 2.0f, -0.5f}};
   const SlabGrid grid(0.0, 3.0, 7);
-  std::vector<double> h(7, 0.0);
-  const Polygon p = to_polygon(t);
-  chop([&]() -> const Polygon& { return p; }, t.area(), 0.1, 2.9, 0, grid,
-       [&](int s, double a) { h[std::size_t(s)] += a; });
-  double sum = 0;
-  for (int s = 0; s < 7; ++s) {
-    const Boxd slab({grid.plane(s), -10, -10}, {grid.plane(s + 1), 10, 10});
-    EXPECT_NEAR(h[std::size_t(s)], clipped_area(t, slab), 1e-12) << s;
-    sum += h[std::size_t(s)];
+  for (int axis = 0; axis < 3; ++axis) {
+    const SlabGrid g = axis == 0 ? grid : SlabGrid(t.bounds().lo[axis], t.bounds().hi[axis], 5);
+    std::vector<double> h(std::size_t(g.slabs), 0.0);
+    triangle_slabs(t.v0[axis], t.v1[axis], t.v2[axis], t.area(), g,
+                   [&](int s, double a) { h[std::size_t(s)] += a; });
+    double sum = 0;
+    for (int s = 0; s < g.slabs; ++s) {
+      Boxd slab({-10, -10, -10}, {10, 10, 10});
+      slab.lo[axis] = g.plane(s);
+      slab.hi[axis] = g.plane(s + 1);
+      EXPECT_NEAR(h[std::size_t(s)], clipped_area(t, slab), 1e-12) << axis << " " << s;
+      sum += h[std::size_t(s)];
+    }
+    EXPECT_NEAR(sum, t.area(), 1e-12);
   }
-  EXPECT_NEAR(sum, t.area(), 1e-12);
+  // A piece of the triangle (clipped to a box) by its fan.
+  const Boxd piece({0.5, 0.2, -1}, {2.5, 1.5, 0.6});
+  const Polygon p = clip(t, piece);
+  std::vector<double> h(7, 0.0);
+  polygon_slabs(p, 0, grid, [&](int s, double a) { h[std::size_t(s)] += a; });
+  for (int s = 0; s < 7; ++s) {
+    Boxd slab = piece;
+    slab.lo.x = std::max(piece.lo.x, grid.plane(s));
+    slab.hi.x = std::min(piece.hi.x, grid.plane(s + 1));
+    const double want = slab.lo.x < slab.hi.x ? clipped_area(t, slab) : 0.0;
+    EXPECT_NEAR(h[std::size_t(s)], want, 1e-12) << s;
+  }
+  std::vector<double> whole(7, 0.0);
+  triangle_slabs(t.v0.x, t.v1.x, t.v2.x, t.area(), grid,
+                 [&](int s, double a) { whole[std::size_t(s)] += a; });
   // A range of whole slabs is exact; inside a slab the area is taken as uniform.
-  EXPECT_NEAR(slab_range(h, grid, grid.plane(2), grid.plane(5)), h[2] + h[3] + h[4], 1e-12);
-  EXPECT_NEAR(slab_range(h, grid, grid.plane(1) + 0.25 * grid.width, grid.plane(2)), 0.75 * h[1],
+  EXPECT_NEAR(slab_range(whole, grid, grid.plane(2), grid.plane(5)), whole[2] + whole[3] + whole[4],
               1e-12);
-  EXPECT_EQ(slab_range(h, grid, 5.0, 6.0), 0.0);
+  EXPECT_NEAR(slab_range(whole, grid, grid.plane(1) + 0.25 * grid.width, grid.plane(2)),
+              0.75 * whole[1], 1e-12);
+  EXPECT_EQ(slab_range(whole, grid, 5.0, 6.0), 0.0);
 }
 
 TEST(EpoSlabs, FlatAxisHasOneSlab) {
@@ -276,7 +306,7 @@ TEST(EpoSlabs, FlatAxisHasOneSlab) {
 TEST(EpoBuilder, RejectsBadBudgets) {
   const auto t = scene("room", 500);
   BuildOptions o;
-  o.spatial_budget = -1;
+  o.spatial_price = -1;
   EXPECT_THROW(build(t, "epo", o), InputError);
   o = {};
   o.presplit_budget = NAN;

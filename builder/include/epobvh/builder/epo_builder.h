@@ -1,6 +1,7 @@
 #pragma once
-// The `epo` builder (issue 5): the top-down recursion of top_down.h with the SAH+EPO split cost
-// (epo_cost.h) and its binned search (epo_search.h). docs/builder.md derives the cost.
+// The `epo` builder: the top-down recursion of top_down.h with the SAH+EPO split cost
+// (epo_cost.h), by binned object splits, or with the spatial-split layer (spatial_search.h) over
+// them. docs/builder.md derives the cost.
 
 #include <cstddef>
 #include <vector>
@@ -22,6 +23,8 @@ struct EpoBuildStats {
   double exact_epo = 0, estimated_epo = 0;
   std::size_t foreign_entries = 0;  // foreign list entries over all nodes
   std::size_t references = 0;
+  int builds = 1;            // trees built to meet --max-refs
+  double spatial_price = 0;  // the price of the tree returned, in units of c_i A(root) / N
 };
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options);

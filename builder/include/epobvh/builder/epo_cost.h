@@ -1,125 +1,148 @@
 #pragma once
-// The SAH+EPO split cost of the `epo` builder (issue 5): the second implementation of SplitCost,
-// beside SahCost. A split of node P into L and R scores
+// The SAH+EPO split cost of the `epo` builder, the second implementation of SplitCost beside
+// SahCost, which it contains. A split of node P into L and R scores
 //   (1 - alpha) * SAH term / A_root + alpha * EPO term / A_P
-// with the SAH term SahCost's, c_t A(P) + c_i (A(L)|L| + A(R)|R|), and the EPO term
-//   c_t Area(F_P ∩ B_P) + w(|L|) Area((S \ Q(L)) ∩ B_L) + w(|R|) Area((S \ Q(R)) ∩ B_R),
-// the node's own overlap (exact: F_P is its foreign list) plus the children's (estimated by the
-// search, EpoCandidate). A_root and A_P are the predictor's normalisations (metrics/predictor.h),
-// so alpha means the predictor's. The cost is computed times A_root, which keeps alpha = 0 the same
-// bits as SahCost (docs/builder.md derives it and lists the approximations).
+// with the SAH term SahCost's, and the EPO term
+//   c_t Area(F_P ∩ B_P) + w(|L|) O_L + w(|R|) O_R,   O_X = Area((S \ Q(X)) ∩ B_X),
+// the node's own overlap (exact: F_P is its foreign list) plus the children's, estimated from area
+// histograms (epo_slabs.h):
+//   O_L ≈ est(F_P, B_L) + est(Q(R), B_L ∩ B_R),   O_R ≈ est(F_P, B_R) + est(Q(L), B_L ∩ B_R),
+// est(T, B) = Area(T) * prod_k (fraction of T's area in B's range on axis k). A_root and A_P are
+// the predictor's normalisations (metrics/predictor.h), so alpha means the predictor's. The cost is
+// computed times A_root: with alpha = 0 it is SahCost's value to the bit (docs/builder.md).
 //
 // The per-node state is the foreign list: the triangles outside Q(n) with a piece of positive area
 // in B_n, and that area. A child's list is built exactly from its parent's plus the sibling's
 // triangles, so summing C_n * Area over the tree gives the exact EPO.
 
+#include <array>
 #include <cstdint>
-#include <memory>
-#include <mutex>
+#include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
-#include "epobvh/builder/split_cost.h"
-#include "epobvh/core/cost.h"
+#include "epobvh/builder/epo_slabs.h"
+#include "epobvh/builder/sah_cost.h"
 #include "epobvh/core/triangle.h"
 
 namespace epobvh {
 
+// Slabs per axis of the histograms: at most this many (fewer for small nodes, which have few bins).
+inline constexpr int kMaxSlabs = 16;
+
+// A surface's area histograms on the three axes of a node's box, h slabs each, and its area.
+struct Slabs3 {
+  std::array<double, 3 * kMaxSlabs> v{};
+  double area = 0;
+  std::span<const double> axis(int k, int h) const { return {v.data() + k * h, std::size_t(h)}; }
+};
+
 struct ForeignTriangle {
   std::uint32_t tri = 0;
   double area = 0;  // Area(tri ∩ B_n)
+  Boxf piece;       // the bounds of tri ∩ B_n: a child's box that misses it needs no clipping
 };
 
 struct EpoState {
   std::vector<ForeignTriangle> foreign;
   double foreign_area = 0;  // Area((S \ Q(n)) ∩ B_n), the sum over `foreign`
-  // References this subtree may still add by spatial splits: the root gets the whole budget and
-  // every split shares what is left between the children by their sizes (Embree's scheme), which
-  // keeps the tree independent of the order in which parallel subtrees are built.
-  double budget = 0;
+  Slabs3 foreign_slabs;     // the foreign surface's histograms on the node's grid, of h slabs
+  int h = 0;                // 0: not computed
+  double estimate = 0;      // O_n as the parent's search estimated it (exact where none did)
 };
 
-// A candidate with the search's estimates of the children's overlap, Area((S \ Q(X)) ∩ B_X).
-struct EpoCandidate : Candidate {
-  double left_overlap = 0, right_overlap = 0;
+// The node's slab grids, and its foreign surface on them.
+struct EpoContext {
+  SlabGrid grid[3];
+  int h = 0;  // 0: alpha = 0, nothing to estimate
+  Slabs3 foreign;
 };
 
-// What the builder records per node, for reporting its estimate beside the exact EPO: the overlap
-// the search estimated when it chose the split that made the node, and the exact overlap of its
-// foreign list. Nodes are identified by (box, reference count).
-class EpoLog {
- public:
-  struct Entry {
-    Boxf bounds;
-    std::uint32_t size = 0;
-    double value = 0;
-  };
-  void add_estimate(const Boxf& b, std::size_t size, double v);
-  void add_exact(const Boxf& b, std::size_t size, double v, std::size_t foreign);
-  // Sorted by (box, size) for lookups.
-  std::vector<Entry> estimates() const;
-  std::vector<Entry> exact() const;
-  std::size_t foreign_entries() const { return foreign_total_; }
-
- private:
-  mutable std::mutex m_;
-  std::vector<Entry> estimates_, exact_;
-  std::size_t foreign_total_ = 0;
+// A bin: SahCost's, and the area histograms of the references in it.
+struct EpoBin : SahBin {
+  Slabs3 slabs;
 };
 
-// The value logged for (box, size), or nullptr.
-const EpoLog::Entry* find_entry(const std::vector<EpoLog::Entry>& sorted, const Boxf& b,
-                                std::uint32_t size);
+// One reference's area in the slabs it reaches: on axis k, v[k][0 .. n[k]) from slab s0[k].
+struct EpoItem {
+  Boxf box;
+  double area = 0;
+  int s0[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+  double v[3][kMaxSlabs];
+};
 
 struct EpoCost {
   using State = EpoState;
+  using Context = EpoContext;
+  using Bin = EpoBin;
+  using Item = EpoItem;
+  using Note = double;  // the estimated overlap O_X of a side
 
-  CostConstants cost;
+  SahCost sah;
   double alpha = 0;
   double scale = 0;          // A_root / A_P: the EPO term's weight relative to the SAH term's
   bool depth_weight = true;  // w(|X|) depth-aware (else c_i |X|)
   int max_leaf = 4;
-  double budget = 0;        // extra references spatial splits may add to the whole tree
+  int bins = 32;            // the search's, which sizes the histograms
   bool unique_refs = true;  // one reference per triangle (no pre-splits, no spatial splits)
   const std::vector<Triangle>* triangles = nullptr;
-  EpoLog* log = nullptr;  // optional
+  const std::vector<double>* areas = nullptr;  // of the triangles
 
-  State root_state(const NodeInfo&) const { return {{}, 0.0, budget}; }
+  State root_state(const NodeInfo&) const { return {}; }
+  Context context(const NodeInfo& node, const State& s, int bins) const;
+  Bin empty_bin(const Context&) const { return {}; }
+  Item measure(const Context& ctx, const Reference& r) const;
+  void add(const Context& ctx, Bin& b, const Item& item) const;
+  void merge(const Context& ctx, Bin& b, const Bin& o) const;
+  // A spatial split's sides share the straddling triangles, and the pieces of a triangle that only
+  // one side references lie on that side of the plane: neither side holds surface of the other in
+  // the other's box, so a side's overlap is est(F_P, B_X) alone (no reference histogram).
+  Bin piece_side(const Context&, const Boxf& box, std::size_t n) const {
+    Bin b;
+    b.box = box;
+    b.count = std::uint32_t(n);
+    return b;
+  }
 
   double leaf_cost(const NodeInfo& node, const State& s) const {
-    const double c = cost.c_i * double(node.size());
-    return (1 - alpha) * c * double(node.bounds.area()) + alpha * scale * c * s.foreign_area;
+    const double c = sah.cost.c_i * double(node.size());
+    return (1 - alpha) * sah.leaf_cost(node) + alpha * scale * c * s.foreign_area;
   }
-
-  // Without an overlap estimate the children's terms count as zero.
-  double split_cost(const NodeInfo& node, const State& s, const Candidate& c) const {
-    return split_cost(node, s, EpoCandidate{c});
+  double split_cost(const NodeInfo& node, const State& s, const Context& ctx, const Bin& l,
+                    const Bin& r) const {
+    const double epo = ctx.h == 0 ? 0.0 : epo_term(s, ctx, l, r);
+    return (1 - alpha) * sah.split_cost(node, l, r) + alpha * scale * epo;
   }
-
-  double split_cost(const NodeInfo& node, const State& s, const EpoCandidate& c) const {
-    const double sah = cost.c_t * double(node.bounds.area()) +
-                       cost.c_i * (double(c.left.area()) * double(c.left_count) +
-                                   double(c.right.area()) * double(c.right_count));
-    const double epo = cost.c_t * s.foreign_area + weight(c.left_count) * c.left_overlap +
-                       weight(c.right_count) * c.right_overlap;
-    return (1 - alpha) * sah + alpha * scale * epo;
+  std::pair<Note, Note> notes(const NodeInfo&, const State&, const Context& ctx, const Bin& l,
+                              const Bin& r) const {
+    return overlaps(ctx, l, r);
   }
+  std::pair<State, State> child_states(const NodeInfo& node, const State& s, const Children& c,
+                                       const std::optional<std::pair<Note, Note>>& notes) const;
 
   // The weight of a child's overlap: c_i |X| if it were a leaf. A large child is no leaf, and a
   // ray through its overlap visits about a root-to-leaf path of it, whence the depth-aware weight
-  // min(c_i |X|, c_t (1 + 2 log2(|X| / L)) + c_i L) of issue 5 (L = max leaf).
+  // min(c_i |X|, c_t (1 + 2 log2(|X| / L)) + c_i L) (L = max leaf).
   double weight(std::size_t n) const;
+  // The histograms' slabs per axis of a node of n references (0: alpha = 0, none).
+  int slabs_for(std::size_t n) const;
 
-  std::pair<State, State> child_states(const NodeInfo& node, const State& s,
-                                       const Children& children) const;
+ private:
+  std::pair<double, double> overlaps(const Context& ctx, const Bin& l, const Bin& r) const;
+  double epo_term(const State& s, const Context& ctx, const Bin& l, const Bin& r) const {
+    const auto [ol, orr] = overlaps(ctx, l, r);
+    return sah.cost.c_t * s.foreign_area + weight(l.count) * ol + weight(r.count) * orr;
+  }
 };
 static_assert(SplitCost<EpoCost>);
 
 // The foreign list of `child` (sibling of `sibling`) under a parent with foreign list `parent`:
 // the parent's foreign triangles and the sibling's triangles outside Q(child), each kept when its
-// piece in the child's box has positive area. `unique`: every triangle has one reference, so the
-// sides share none. Deterministic, in parallel for long lists.
+// piece in the child's box has positive area, with that piece's histograms on a grid of h slabs
+// of the child's box. `unique`: every triangle has one reference, so the sides share none.
+// Deterministic, in parallel for long lists.
 EpoState child_foreign(const std::vector<Triangle>& triangles, const EpoState& parent,
-                       const NodeInfo& child, const NodeInfo& sibling, bool unique);
+                       const NodeInfo& child, const NodeInfo& sibling, bool unique, int h);
 
 }  // namespace epobvh

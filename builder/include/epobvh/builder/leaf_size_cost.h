@@ -7,16 +7,13 @@ namespace epobvh {
 
 // No cost model: a leaf is never worse than a split, so nodes split exactly when they hold more
 // than max_leaf references. The object-median builder uses it.
-struct LeafSizeCost {
-  using State = NoState;
-
-  State root_state(const NodeInfo&) const { return {}; }
+struct LeafSizeCost : StatelessCost {
   double leaf_cost(const NodeInfo&, const State&) const { return 0.0; }
-  double split_cost(const NodeInfo&, const State&, const Candidate&) const { return 1.0; }
-  std::pair<State, State> child_states(const NodeInfo&, const State&, const Children&) const {
-    return {};
+  double split_cost(const NodeInfo&, const State&, const Context&, const SahBin&,
+                    const SahBin&) const {
+    return 1.0;
   }
 };
-static_assert(SplitCost<LeafSizeCost>);
+static_assert(BoxCountCost<LeafSizeCost>);
 
 }  // namespace epobvh

@@ -16,21 +16,23 @@ struct MedianSplit {
 
 MedianSplit median_split(const NodeInfo& node);
 
-// The two sides of the median split, as a candidate the cost can score (on a copy: find must not
-// reorder the references).
-Candidate median_candidate(const NodeInfo& node, const MedianSplit& split);
+// The two sides of the median split as the cost sees them (on a copy: find must not reorder the
+// references).
+std::pair<SahBin, SahBin> median_sides(const NodeInfo& node, const MedianSplit& split);
 
+template <BoxCountCost C>
 struct MedianSearch {
   struct Split {
     MedianSplit at;
     double cost = 0;
+    std::pair<typename C::Note, typename C::Note> notes;
   };
 
-  template <SplitCost C>
   std::optional<Split> find(const NodeInfo& node, const C& cost,
                             const typename C::State& state) const {
     const MedianSplit at = median_split(node);
-    return Split{at, cost.split_cost(node, state, median_candidate(node, at))};
+    const auto [l, r] = median_sides(node, at);
+    return Split{at, cost.split_cost(node, state, cost.context(node, state, 0), l, r), {}};
   }
 
   Children partition(const NodeInfo& node, const Split& split) const {

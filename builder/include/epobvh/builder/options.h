@@ -17,18 +17,15 @@ struct BuildOptions {
   // --alpha: the EPO weight of the `epo` builder's split cost, 0.25 measured best with and without
   // spatial splits (docs/results.md). 0 gives exactly the `sah` tree.
   double alpha = 0.25;
-  // The `epo` builder's splitting (docs/builder.md). Budgets are extra references as a fraction
-  // of the triangle count.
-  bool spatial_splits = false;  // --spatial-splits
-  // --spatial-budget: at most this many extra references per triangle. Children share what is
-  // left by their sizes, so about half of it is spent: 1.0 kept every measured tree within 1.5
-  // references per triangle (docs/results.md); 0.5 bounds them by 1.5 on any scene.
-  double spatial_budget = 1.0;
-  // --spatial-overlap: SBVH's alpha, of A(root), SBVH's value (1e-4 helps tilted, hurts the
-  // large scenes: docs/results.md, table 2).
+  // Spatial splits (`sbvh`, and `epo` with spatial_splits; docs/builder.md).
+  bool spatial_splits = false;  // --spatial-splits: the `epo` builder's spatial mode
+  // --spatial-price: what an added reference must save, in units of c_i A(root) / N; one price
+  // for the whole tree, so duplicates go where they save most (docs/builder.md).
+  double spatial_price = 1.0;
+  // --spatial-overlap: SBVH's alpha, of A(root).
   double spatial_overlap_threshold = 1e-5;
-  // --max-refs: with spatial splits, at most this many references per triangle in the tree
-  // (issue 5's bound); a tree over it is rebuilt with a smaller budget. 0: no cap.
+  // --max-refs: with spatial splits, at most this many references per triangle; a tree over it
+  // is built again at a higher price. 0: no cap.
   double max_refs = 1.5;
   bool spatial_unsplit = true;      // --no-unsplit turns SBVH reference unsplitting off
   double presplit_budget = 0.0;     // --presplit BUDGET

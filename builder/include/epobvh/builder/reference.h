@@ -5,6 +5,7 @@
 // so the builders never assume that the references are a permutation of the triangles.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "epobvh/core/triangle.h"
@@ -22,5 +23,8 @@ struct Reference {
 
 // One reference per triangle, with the triangle's box (computed in parallel).
 std::vector<Reference> make_references(const std::vector<Triangle>& triangles);
+
+// The union of the references' boxes: the root's box.
+Boxf bounds_of(std::span<const Reference> refs);
 
 }  // namespace epobvh

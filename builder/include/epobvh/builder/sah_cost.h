@@ -9,26 +9,27 @@
 
 namespace epobvh {
 
-struct SahCost {
-  using State = NoState;
+struct SahCost : StatelessCost {
   CostConstants cost;
 
-  State root_state(const NodeInfo&) const { return {}; }
+  SahCost() = default;
+  explicit SahCost(CostConstants c) : cost(c) {}
 
-  double leaf_cost(const NodeInfo& node, const State&) const {
+  double leaf_cost(const NodeInfo& node, const State& = {}) const {
     return cost.c_i * double(node.size()) * double(node.bounds.area());
   }
 
-  double split_cost(const NodeInfo& node, const State&, const Candidate& c) const {
-    return cost.c_t * double(node.bounds.area()) +
-           cost.c_i * (double(c.left.area()) * double(c.left_count) +
-                       double(c.right.area()) * double(c.right_count));
+  double split_cost(const NodeInfo& node, const State&, const Context&, const SahBin& l,
+                    const SahBin& r) const {
+    return split_cost(node, l, r);
   }
-
-  std::pair<State, State> child_states(const NodeInfo&, const State&, const Children&) const {
-    return {};
+  // The same without the concept's bookkeeping, for the costs that contain an SAH cost.
+  double split_cost(const NodeInfo& node, const SahBin& l, const SahBin& r) const {
+    return cost.c_t * double(node.bounds.area()) +
+           cost.c_i *
+               (double(l.box.area()) * double(l.count) + double(r.box.area()) * double(r.count));
   }
 };
-static_assert(SplitCost<SahCost>);
+static_assert(BoxCountCost<SahCost>);
 
 }  // namespace epobvh

@@ -1,10 +1,11 @@
 #pragma once
-// The split search: how candidate splits are enumerated (binning, a full sweep, the median; later
-// spatial splits), separate from how they are scored (the SplitCost), as Embree separates its
+// The split search: how candidate splits are enumerated (binning, spatial binning, a full sweep,
+// the median), separate from how they are scored (the SplitCost), as Embree separates its
 // builders' recursion from their split heuristics.
 
 #include <concepts>
 #include <optional>
+#include <utility>
 
 #include "epobvh/builder/split_cost.h"
 
@@ -18,6 +19,7 @@ concept SplitSearch = SplitCost<C> &&
   // centre in one bin). find does not reorder the references.
   { search.find(node, cost, state) } -> std::same_as<std::optional<typename S::Split>>;
   { split.cost } -> std::convertible_to<double>;
+  { split.notes } -> std::convertible_to<std::pair<typename C::Note, typename C::Note>>;
   // Applies the split found by find.
   { search.partition(node, split) } -> std::same_as<Children>;
 };

@@ -1,7 +1,8 @@
 #pragma once
-// The one top-down recursion behind the `sah`, `sweep` and `median` builders (and the split-cost
-// builders to come): a node becomes a leaf or is split by a SplitSearch whose candidates a
-// SplitCost scores, and the cost's per-node state travels down with the references.
+// The one top-down recursion behind every builder of ours: a node becomes a leaf or is split by a
+// SplitSearch whose candidates a SplitCost scores, and the cost's per-node state travels down with
+// the references. An Observer notes what it wants of every node where the node is made; its
+// records come back indexed like the tree's nodes.
 //
 // Termination (pbrt-v4's and Embree's SAH rule): a node of at most min_leaf references is a leaf
 // without a search; a node of at most max_leaf references is a leaf when the leaf costs no more
@@ -30,10 +31,20 @@ struct LeafLimits {
   int max_leaf = 4;
 };
 
-template <SplitCost C, typename S>
+// An observer that notes nothing.
+template <typename State>
+struct NoObserver {
+  struct Record {};
+  Record record(const NodeInfo&, const State&) const { return {}; }
+};
+
+template <SplitCost C, typename S, typename Observer = NoObserver<typename C::State>>
 requires SplitSearch<S, C>
 class TopDown {
  public:
+  using State = typename C::State;
+  using Record = typename Observer::Record;
+
   // Nodes at least this large build their children as separate tasks (Embree's single-thread
   // threshold): large enough that a task outweighs its Subtree, small enough to balance 2 cores.
   static constexpr std::size_t kParallelSize = 1024;
@@ -41,36 +52,50 @@ class TopDown {
   // depth on adversarial input (nested triangles of geometric sizes) at about 1024 + log2(n).
   static constexpr int kMaxSearchDepth = 1024;
 
-  TopDown(C cost, S search, LeafLimits limits)
-      : cost_(std::move(cost)), search_(std::move(search)), limits_(limits) {}
+  TopDown(C cost, S search, LeafLimits limits, Observer observer = {})
+      : cost_(std::move(cost)),
+        search_(std::move(search)),
+        limits_(limits),
+        observer_(std::move(observer)) {}
 
-  Bvh build(std::vector<Reference> refs, std::uint32_t triangle_count) const {
+  Bvh build(std::vector<Reference> refs, std::uint32_t triangle_count,
+            std::vector<Record>* records = nullptr) const {
     const NodeInfo root = make_node_info(refs, 0);
-    Subtree top;
-    top.nodes.emplace_back();                                   // the root's slot
-    const BvhNode r = node(root, cost_.root_state(root), top);  // appends to top.nodes
-    top.nodes[0] = r;
-    return flatten(top, triangle_count);
+    Sub top;
+    top.nodes.emplace_back();  // the root's slot
+    top.records.emplace_back();
+    Made r = node(root, cost_.root_state(root), top);  // appends to top
+    top.nodes[0] = r.node;
+    top.records[0] = std::move(r.record);
+    std::vector<Record> local;
+    return flatten(top, triangle_count, records ? *records : local);
   }
 
  private:
-  using State = typename C::State;
+  using Sub = Subtree<Record>;
+  struct Made {
+    BvhNode node;
+    Record record;
+  };
 
-  BvhNode node(const NodeInfo& info, State state, Subtree& out) const {
+  Made node(const NodeInfo& info, State state, Sub& out) const {
+    Record record = observer_.record(info, state);
     const std::size_t n = info.size();
-    if (n <= std::size_t(limits_.min_leaf)) return leaf(info, out);
+    if (n <= std::size_t(limits_.min_leaf)) return {leaf(info, out), std::move(record)};
     std::optional<typename S::Split> split;
     if (info.depth < kMaxSearchDepth) split = search_.find(info, cost_, state);
     if (n <= std::size_t(limits_.max_leaf) &&
         (!split || cost_.leaf_cost(info, state) <= double(split->cost)))
-      return leaf(info, out);
+      return {leaf(info, out), std::move(record)};
     Children children = split ? search_.partition(info, *split) : median_partition(info);
-    auto [left_state, right_state] = cost_.child_states(info, state, children);
+    auto [left_state, right_state] = cost_.child_states(
+        info, state, children, split ? std::optional(split->notes) : std::nullopt);
     state = State{};  // handed down: free it while the subtrees are built
-    return n >= kParallelSize ? parallel_children(info, children, std::move(left_state),
-                                                  std::move(right_state), out)
-                              : serial_children(info, children, std::move(left_state),
-                                                std::move(right_state), out);
+    const BvhNode inner =
+        n >= kParallelSize
+            ? parallel_children(info, children, std::move(left_state), std::move(right_state), out)
+            : serial_children(info, children, std::move(left_state), std::move(right_state), out);
+    return {inner, std::move(record)};
   }
 
   static Children median_partition(const NodeInfo& info) {
@@ -78,33 +103,39 @@ class TopDown {
     return partition_by_rank(info, m.axis, m.rank);
   }
 
-  static BvhNode leaf(const NodeInfo& info, Subtree& out) {
+  static BvhNode leaf(const NodeInfo& info, Sub& out) {
     const auto first = std::uint32_t(out.refs.size());
     for (const Reference& r : info.refs) out.refs.push_back(r.tri);
     return {info.bounds, first, std::uint32_t(info.size())};
   }
 
+  void place(Sub& out, std::uint32_t slot, Made m) const {
+    out.nodes[slot] = m.node;
+    out.records[slot] = std::move(m.record);
+  }
+
   BvhNode serial_children(const NodeInfo& info, const Children& c, State ls, State rs,
-                          Subtree& out) const {
+                          Sub& out) const {
     const auto pair = std::uint32_t(out.nodes.size());
     out.nodes.resize(pair + 2);
-    // node() appends to out.nodes: assign through an index, never through a held reference.
-    const BvhNode left = node(c.left, std::move(ls), out);
-    out.nodes[pair] = left;
-    const BvhNode right = node(c.right, std::move(rs), out);
-    out.nodes[pair + 1] = right;
+    out.records.resize(pair + 2);
+    // node() appends to out: assign through an index, never through a held reference.
+    place(out, pair, node(c.left, std::move(ls), out));
+    place(out, pair + 1, node(c.right, std::move(rs), out));
     return {info.bounds, pair, 0};
   }
 
   BvhNode parallel_children(const NodeInfo& info, const Children& c, State ls, State rs,
-                            Subtree& out) const {
+                            Sub& out) const {
     const auto pair = std::uint32_t(out.nodes.size());
-    Subtree::Link link{pair, std::make_unique<Subtree>(), std::make_unique<Subtree>()};
-    BvhNode left, right;
-    tbb::parallel_invoke([&] { left = node(c.left, std::move(ls), *link.left); },
-                         [&] { right = node(c.right, std::move(rs), *link.right); });
-    out.nodes.push_back(left);
-    out.nodes.push_back(right);
+    typename Sub::Link link{pair, std::make_unique<Sub>(), std::make_unique<Sub>()};
+    std::optional<Made> left, right;
+    tbb::parallel_invoke([&] { left.emplace(node(c.left, std::move(ls), *link.left)); },
+                         [&] { right.emplace(node(c.right, std::move(rs), *link.right)); });
+    out.nodes.resize(pair + 2);
+    out.records.resize(pair + 2);
+    place(out, pair, std::move(*left));
+    place(out, pair + 1, std::move(*right));
     out.links.push_back(std::move(link));
     return {info.bounds, pair, 0};
   }
@@ -112,6 +143,7 @@ class TopDown {
   C cost_;
   S search_;
   LeafLimits limits_;
+  Observer observer_;
 };
 
 }  // namespace epobvh

@@ -34,6 +34,9 @@ inline Polygon clip(const Triangle& t, const Boxd& b) { return clip(to_polygon(t
 // Area of triangle t inside box b: Area(t ∩ B) of the EPO definition.
 inline double clipped_area(const Triangle& t, const Boxd& b) { return clip(t, b).area(); }
 
+// The smallest float box that contains a double box.
+Boxf round_outward(const Boxd& b);
+
 // The two pieces of `p` on either side of the plane x[axis] = pos.
 struct PolygonSplit {
   Polygon left, right;

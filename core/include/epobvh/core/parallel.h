@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace epobvh {
@@ -31,6 +32,26 @@ void parallel_chunks(std::size_t n, std::size_t chunk, F&& f) {
     const std::size_t b = c * chunk;
     f(b, std::min(n, b + chunk));
   });
+}
+
+// Reduces [0, n) over fixed chunks of `chunk` elements (boundaries depend on n and chunk only,
+// never on the thread count): map(begin, end) -> T runs per chunk in parallel, then the chunk
+// results are folded into `init` in chunk order with combine(T& acc, T&& part). One chunk runs
+// inline, without allocating. The same bits for any thread count.
+template <typename T, typename Map, typename Combine>
+T parallel_reduce(std::size_t n, std::size_t chunk, T init, Map&& map, Combine&& combine) {
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  if (chunks <= 1) {
+    if (n > 0) combine(init, map(std::size_t(0), n));
+    return init;
+  }
+  std::vector<std::optional<T>> partial(chunks);
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+    const std::size_t b = c * chunk;
+    partial[c].emplace(map(b, std::min(n, b + chunk)));
+  });
+  for (std::optional<T>& p : partial) combine(init, std::move(*p));
+  return init;
 }
 
 // Sum of f(begin, end) over fixed chunks of [0, n), added in chunk order: deterministic.

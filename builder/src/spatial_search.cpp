@@ -1,0 +1,180 @@
+#include "epobvh/builder/spatial_search.h"
+
+#include <algorithm>
+
+#include "epobvh/builder/median_split.h"
+#include "epobvh/core/clip.h"
+#include "epobvh/core/parallel.h"
+
+namespace epobvh {
+
+void SpatialLog::add(Entry e) {
+  std::lock_guard lock(m_);
+  entries_.push_back(e);
+}
+
+std::vector<SpatialLog::Entry> SpatialLog::sorted() const {
+  std::lock_guard lock(m_);
+  std::vector<Entry> v = entries_;
+  std::sort(v.begin(), v.end(), [](const Entry& a, const Entry& b) { return b < a; });
+  return v;
+}
+
+namespace {
+
+// The bin of coordinate x, computed in double so that an extent near the float range's end
+// cannot overflow into an undefined conversion.
+int bin_of(const SpatialBins& b, int bins, float x) {
+  const double u = (double(x) - double(b.lo)) / double(b.width);
+  return int(std::clamp(u, 0.0, double(bins - 1)));
+}
+
+SpatialBins empty_bins(const SpatialBins& grid, int bins) {
+  SpatialBins b = grid;
+  b.bounds.assign(std::size_t(bins), Boxf{});
+  b.enter.assign(std::size_t(bins), 0);
+  b.exit.assign(std::size_t(bins), 0);
+  return b;
+}
+
+// The bounds of a piece, rounded outward to float and kept inside the reference box.
+Boxf piece_bounds(const Polygon& p, const Boxf& box) {
+  return intersect(round_outward(p.bounds()), box);
+}
+
+// Chops each reference at the bin planes it crosses: the piece inside the reference box is split
+// plane after plane, so a reference crossing k planes costs one clip and 2k half-plane clips.
+void bin_pieces(std::span<const Reference> refs, const std::vector<Triangle>& tris, int axis,
+                int bins, SpatialBins& out) {
+  Polygon left, right;
+  for (const Reference& r : refs) {
+    const int b0 = bin_of(out, bins, r.bounds.lo[axis]), b1 = bin_of(out, bins, r.bounds.hi[axis]);
+    ++out.enter[std::size_t(b0)];
+    ++out.exit[std::size_t(b1)];
+    if (b0 == b1) {
+      out.bounds[std::size_t(b0)].extend(r.bounds);
+      continue;
+    }
+    const Triangle& t = tris[r.tri];
+    Polygon cur = r.bounds.contains(t.bounds()) ? to_polygon(t) : clip(t, Boxd(r.bounds));
+    for (int b = b0; b < b1; ++b) {
+      const float plane = out.plane(b + 1);
+      clip_half(cur, axis, plane, -1.0, left);
+      clip_half(cur, axis, plane, +1.0, right);
+      Boxf lb = piece_bounds(left, r.bounds);
+      lb.hi[axis] = std::min(lb.hi[axis], plane);
+      out.bounds[std::size_t(b)].extend(lb);
+      cur = right;
+    }
+    Boxf last = piece_bounds(cur, r.bounds);
+    last.lo[axis] = std::max(last.lo[axis], out.plane(b1));
+    out.bounds[std::size_t(b1)].extend(last);
+  }
+}
+
+}  // namespace
+
+std::optional<SpatialBins> spatial_bins(const NodeInfo& node, const std::vector<Triangle>& tris,
+                                        int axis, int bins) {
+  SpatialBins grid;
+  grid.lo = node.bounds.lo[axis];
+  const float extent = node.bounds.hi[axis] - grid.lo;
+  grid.width = extent / float(bins);
+  if (!std::isfinite(extent) || !(grid.width > 0) || !std::isfinite(1.0f / grid.width))
+    return std::nullopt;
+  auto fill = [&](std::size_t b, std::size_t e) {
+    SpatialBins out = empty_bins(grid, bins);
+    bin_pieces(node.refs.subspan(b, e - b), tris, axis, bins, out);
+    return out;
+  };
+  constexpr std::size_t kChunk = 16384;
+  if (node.size() <= 2 * kChunk) return fill(0, node.size());
+  return parallel_reduce(node.size(), kChunk, empty_bins(grid, bins), fill,
+                         [&](SpatialBins& acc, SpatialBins&& p) {
+                           for (std::size_t i = 0; i < std::size_t(bins); ++i) {
+                             acc.bounds[i].extend(p.bounds[i]);
+                             acc.enter[i] += p.enter[i];
+                             acc.exit[i] += p.exit[i];
+                           }
+                         });
+}
+
+namespace {
+
+using Straddler = std::pair<Reference, BoxSplit>;  // a reference and its pieces on both sides
+
+// SBVH reference unsplitting (Stich et al. 2009, sec. 4.4): a reference that crosses the plane
+// goes whole to one side when that costs less SAH than a piece on each. The paper's greedy pass:
+// each straddler is weighed against the sides as they stand after the ones before it. Where the
+// plane barely cuts a triangle this saves the reference and, often, box area.
+void place_straddlers(const std::vector<Straddler>& straddlers, bool unsplit,
+                      std::vector<Reference>& left, std::vector<Reference>& right) {
+  Boxf bl, br;
+  for (const Reference& r : left) bl.extend(r.bounds);
+  for (const Reference& r : right) br.extend(r.bounds);
+  for (const auto& [whole, piece] : straddlers) {
+    bl.extend(piece.left);
+    br.extend(piece.right);
+  }
+  double nl = double(left.size() + straddlers.size()),
+         nr = double(right.size() + straddlers.size());
+  auto area = [](const Boxf& b) { return double(b.area()); };
+  for (const auto& [whole, piece] : straddlers) {
+    const double split = area(bl) * nl + area(br) * nr;
+    const double to_left = area(Boxf(bl).extend(whole.bounds)) * nl + area(br) * (nr - 1);
+    const double to_right = area(bl) * (nl - 1) + area(Boxf(br).extend(whole.bounds)) * nr;
+    if (unsplit && to_left < split && to_left <= to_right) {
+      left.push_back(whole);
+      bl.extend(whole.bounds);
+      nr -= 1;
+    } else if (unsplit && to_right < split) {
+      right.push_back(whole);
+      br.extend(whole.bounds);
+      nl -= 1;
+    } else {
+      left.push_back({piece.left, whole.tri});
+      right.push_back({piece.right, whole.tri});
+    }
+  }
+}
+
+}  // namespace
+
+Children spatial_partition(const NodeInfo& node, const std::vector<Triangle>& tris,
+                           const SpatialPlane& plane, bool unsplit) {
+  const int axis = plane.axis;
+  const float pos = plane.pos;
+  std::vector<Reference> left, right;
+  std::vector<Straddler> straddlers;
+  for (const Reference& r : node.refs) {
+    if (r.bounds.hi[axis] <= pos) {
+      left.push_back(r);
+    } else if (r.bounds.lo[axis] >= pos) {
+      right.push_back(r);
+    } else {
+      const BoxSplit s = split_reference(tris[r.tri], r.bounds, axis, pos);
+      if (!s.left.empty() && !s.right.empty())
+        straddlers.push_back({r, s});
+      else if (!s.left.empty())
+        left.push_back({s.left, r.tri});
+      else if (!s.right.empty())
+        right.push_back({s.right, r.tri});
+    }
+  }
+  place_straddlers(straddlers, unsplit, left, right);
+  // Rounding can leave a side empty; the median split always makes progress.
+  if (left.empty() || right.empty()) {
+    const MedianSplit m = median_split(node);
+    return partition_by_rank(node, m.axis, m.rank);
+  }
+  Children c;
+  c.storage = std::move(left);
+  const std::size_t k = c.storage.size();
+  c.storage.insert(c.storage.end(), right.begin(), right.end());
+  const std::span<Reference> all(c.storage);
+  c.left = make_node_info(all.first(k), node.depth + 1);
+  c.right = make_node_info(all.subspan(k), node.depth + 1);
+  return c;
+}
+
+}  // namespace epobvh

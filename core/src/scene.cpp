@@ -25,18 +25,17 @@ SceneSummary summarize(const Scene& scene) {
 }
 
 std::uint64_t fingerprint(const std::vector<Triangle>& triangles) {
-  // Hash chunks in parallel, then hash the chunk hashes in order.
-  const std::size_t chunk = 1 << 16;
-  std::vector<std::uint64_t> part((triangles.size() + chunk - 1) / chunk);
-  parallel_chunks(triangles.size(), chunk, [&](std::size_t b, std::size_t e) {
+  // The hash of the count, then of each chunk's hash in order (docs/bvh-format.md).
+  Fnv1a whole;
+  whole.value(std::uint64_t(triangles.size()));
+  const auto chunk_hash = [&](std::size_t b, std::size_t e) {
     Fnv1a h;
     h.bytes(triangles.data() + b, (e - b) * sizeof(Triangle));
-    part[b / chunk] = h.h;
-  });
-  Fnv1a h;
-  h.value(std::uint64_t(triangles.size()));
-  for (std::uint64_t p : part) h.value(p);
-  return h.h;
+    return h.h;
+  };
+  return parallel_reduce(triangles.size(), 1 << 16, whole, chunk_hash,
+                         [](Fnv1a& acc, std::uint64_t&& part) { acc.value(part); })
+      .h;
 }
 
 }  // namespace epobvh

@@ -1,13 +1,12 @@
 #include "epobvh/metrics/epo.h"
 
 #include <fmt/format.h>
-#include <tbb/parallel_pipeline.h>
-#include <tbb/task_arena.h>
 
 #include "epo_index.h"
 #include "epo_worst.h"
 #include "epobvh/core/clip.h"
 #include "epobvh/core/error.h"
+#include "epobvh/core/parallel.h"
 #include "epobvh/core/scene.h"
 
 namespace epobvh {
@@ -111,41 +110,25 @@ void walk(const Bvh& bvh, const detail::EpoIndex& index, std::uint32_t t, const 
   }
 }
 
-// Triangles per unit of parallel work. Chunk boundaries depend only on the triangle count, and
-// the chunks' node areas are added in chunk order: the same bits for any thread count.
-constexpr std::size_t kChunk = 1024;
-
+// The (node, area) records of one chunk of triangles, added into the per-node totals in chunk
+// order: the same bits for any thread count.
 std::vector<double> node_areas(const Bvh& bvh, const std::vector<Triangle>& triangles,
                                const detail::EpoIndex& index) {
-  std::vector<double> node_area(bvh.nodes.size(), 0.0);
-  const std::size_t chunks = (triangles.size() + kChunk - 1) / kChunk;
-  std::size_t next = 0;
-  const auto source = [&](tbb::flow_control& fc) -> std::size_t {
-    if (next == chunks) {
-      fc.stop();
-      return 0;
-    }
-    return next++;
-  };
-  const auto work = [&](std::size_t c) {
+  const auto walk_chunk = [&](std::size_t b, std::size_t e) {
     std::vector<NodeArea> out;
     Walker walker;
-    for (std::size_t t = c * kChunk; t < std::min(triangles.size(), (c + 1) * kChunk); ++t) {
+    for (std::size_t t = b; t < e; ++t) {
       const double area = triangles[t].area();
       // Zero-area triangles contribute nothing.
       if (area > 0) walk(bvh, index, std::uint32_t(t), triangles[t], area, walker, out);
     }
     return out;
   };
-  const auto merge = [&](const std::vector<NodeArea>& out) {
+  const auto add = [](std::vector<double>& node_area, std::vector<NodeArea>&& out) {
     for (const NodeArea& p : out) node_area[p.node] += p.area;
   };
-  tbb::parallel_pipeline(
-      4 * std::size_t(tbb::this_task_arena::max_concurrency()),
-      tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order, source) &
-          tbb::make_filter<std::size_t, std::vector<NodeArea>>(tbb::filter_mode::parallel, work) &
-          tbb::make_filter<std::vector<NodeArea>, void>(tbb::filter_mode::serial_in_order, merge));
-  return node_area;
+  return parallel_reduce(triangles.size(), 1024, std::vector<double>(bvh.nodes.size(), 0.0),
+                         walk_chunk, add);
 }
 
 // The totals, by kind and by depth, summed over the nodes in index order.

@@ -46,11 +46,8 @@ std::vector<std::uint32_t> largest_contributions(const EpoResult& r, const Bvh& 
 std::vector<Overlaps> overlaps(const std::vector<std::uint32_t>& ids, const Bvh& bvh,
                                const std::vector<Triangle>& triangles, const EpoIndex& index,
                                std::size_t m) {
-  constexpr std::size_t kChunk = 1 << 14;
-  const std::size_t chunks = (triangles.size() + kChunk - 1) / kChunk;
-  std::vector<std::vector<Overlaps>> partial(chunks, std::vector<Overlaps>(ids.size()));
-  parallel_chunks(triangles.size(), kChunk, [&](std::size_t begin, std::size_t end) {
-    std::vector<Overlaps>& mine = partial[begin / kChunk];
+  const auto find = [&](std::size_t begin, std::size_t end) {
+    std::vector<Overlaps> mine(ids.size());
     for (std::size_t t = begin; t < end; ++t) {
       const Boxf tb = triangles[t].bounds();
       for (std::size_t w = 0; w < ids.size(); ++w) {
@@ -63,16 +60,16 @@ std::vector<Overlaps> overlaps(const std::vector<std::uint32_t>& ids, const Bvh&
       }
     }
     for (Overlaps& o : mine) o.keep(m);
-  });
-  std::vector<Overlaps> all(ids.size());
-  for (const std::vector<Overlaps>& chunk : partial) {
+    return mine;
+  };
+  const auto merge = [&](std::vector<Overlaps>& all, std::vector<Overlaps>&& chunk) {
     for (std::size_t w = 0; w < ids.size(); ++w) {
       all[w].count += chunk[w].count;
       all[w].largest.insert(all[w].largest.end(), chunk[w].largest.begin(), chunk[w].largest.end());
       all[w].keep(m);
     }
-  }
-  return all;
+  };
+  return parallel_reduce(triangles.size(), 1 << 14, std::vector<Overlaps>(ids.size()), find, merge);
 }
 
 }  // namespace

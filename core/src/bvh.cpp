@@ -1,9 +1,9 @@
 #include "epobvh/core/bvh.h"
 
 #include <cstring>
-#include <limits>
 
 #include "epobvh/core/hash.h"
+#include "epobvh/core/walk.h"
 
 namespace epobvh {
 
@@ -21,26 +21,21 @@ std::uint64_t topology_hash(const Bvh& bvh) {
 }
 
 std::vector<std::uint32_t> parents(const Bvh& bvh) {
-  std::vector<std::uint32_t> p(bvh.nodes.size(), std::numeric_limits<std::uint32_t>::max());
-  for (std::uint32_t i = 0; i < bvh.nodes.size(); ++i) {
-    const BvhNode& n = bvh.nodes[i];
-    if (!n.is_leaf()) p[n.left()] = p[n.right()] = i;
-  }
+  std::vector<std::uint32_t> p(bvh.nodes.size());
+  walk_proper_tree(bvh, "bvh", [&](const WalkNode& w) { p[w.index] = w.parent; });
   return p;
 }
 
 std::vector<std::uint32_t> depths(const Bvh& bvh) {
-  // Children always come after their parent in the layout, so one forward pass suffices.
-  std::vector<std::uint32_t> d(bvh.nodes.size(), 0);
-  for (std::uint32_t i = 0; i < bvh.nodes.size(); ++i) {
-    const BvhNode& n = bvh.nodes[i];
-    if (!n.is_leaf()) d[n.left()] = d[n.right()] = d[i] + 1;
-  }
+  std::vector<std::uint32_t> d(bvh.nodes.size());
+  walk_proper_tree(bvh, "bvh", [&](const WalkNode& w) { d[w.index] = w.depth; });
   return d;
 }
 
 std::vector<std::uint32_t> subtree_sizes(const Bvh& bvh) {
-  // Children come after their parent: one backward pass sees them first.
+  // Once the walk has checked that children come after their parent, one backward pass over the
+  // array sees every node's children before the node.
+  walk_proper_tree(bvh, "bvh", [](const WalkNode&) {});
   std::vector<std::uint32_t> n(bvh.nodes.size(), 0);
   for (std::size_t i = bvh.nodes.size(); i-- > 0;) {
     const BvhNode& x = bvh.nodes[i];

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "epobvh/core/clip.h"
+#include "epobvh/core/walk.h"
 
 namespace epobvh {
 
@@ -14,7 +15,7 @@ class Checker {
       : bvh_(bvh), tris_(tris), max_(max) {}
 
   std::vector<std::string> run() {
-    if (bvh_.nodes.empty()) return {"the tree has no nodes"};
+    if (bvh_.nodes.empty()) return {describe({TreeFault::Kind::no_nodes}, bvh_)};
     if (bvh_.triangle_count != tris_.size())
       fail("the tree was built for {} triangles, the scene has {}", bvh_.triangle_count,
            tris_.size());
@@ -33,37 +34,16 @@ class Checker {
   // Every node reached exactly once from the root, children after their parent, leaf ranges in
   // the reference array and references naming real triangles.
   bool structure() {
-    const std::size_t n = bvh_.nodes.size();
-    std::vector<char> seen(n, 0);
-    std::vector<std::uint32_t> stack{0};
-    seen[0] = 1;
-    while (!stack.empty()) {
-      const std::uint32_t i = stack.back();
-      stack.pop_back();
-      const BvhNode& node = bvh_.nodes[i];
-      if (node.is_leaf()) {
-        if (std::uint64_t(node.index) + node.count > bvh_.refs.size()) {
-          fail("leaf {} covers refs [{}, {}) beyond the {} references", i, node.index,
-               std::uint64_t(node.index) + node.count, bvh_.refs.size());
-          return false;
-        }
-        continue;
-      }
-      if (node.left() <= i || std::uint64_t(node.right()) >= n) {
-        fail("inner node {} has children {} and {} outside ({}, {})", i, node.left(), node.right(),
-             i, n);
-        return false;
-      }
-      for (std::uint32_t c : {node.left(), node.right()}) {
-        if (seen[c]++) {
-          fail("node {} is reached twice", c);
-          return false;
-        }
-        stack.push_back(c);
-      }
+    std::vector<std::uint8_t> seen(bvh_.nodes.size(), 0);
+    const std::optional<TreeFault> fault =
+        walk_tree(bvh_, [&](const WalkNode& w) { seen[w.index] = 1; });
+    if (fault && fault->kind != TreeFault::Kind::unreachable) {
+      fail("{}", describe(*fault, bvh_));
+      return false;
     }
-    for (std::size_t i = 0; i < n; ++i)
-      if (!seen[i]) fail("node {} is not reachable from the root", i);
+    if (fault)  // every node the walk missed, not only the first
+      for (std::uint32_t i = 0; i < seen.size(); ++i)
+        if (!seen[i]) fail("{}", describe({TreeFault::Kind::unreachable, i}, bvh_));
     for (std::size_t r = 0; r < bvh_.refs.size(); ++r)
       if (bvh_.refs[r] >= tris_.size()) {
         fail("reference {} names triangle {} of {}", r, bvh_.refs[r], tris_.size());

@@ -62,6 +62,10 @@ TEST(Validate, UnreachableNode) {
   Bvh b = hand_tree();
   b.nodes.push_back(leaf({0, 0, 0}, {1, 1, 0}, 0, 1));
   EXPECT_HAS(only_message(b, hand_scene()), "node 5 is not reachable from the root");
+  b.nodes.push_back(b.nodes.back());
+  EXPECT_EQ(validate(b, hand_scene()),
+            (std::vector<std::string>{"node 5 is not reachable from the root",
+                                      "node 6 is not reachable from the root"}));
 }
 
 TEST(Validate, BrokenStructure) {

@@ -37,6 +37,7 @@ struct Bvh {
 std::uint64_t topology_hash(const Bvh& bvh);
 
 // Parent index of every node (the root's is UINT32_MAX) and the depth of every node (root 0).
+// These and subtree_sizes throw InputError unless the nodes form a tree (walk_tree, walk.h).
 std::vector<std::uint32_t> parents(const Bvh& bvh);
 std::vector<std::uint32_t> depths(const Bvh& bvh);
 // The number of references in the leaves below every node (a leaf's own count).

@@ -9,6 +9,7 @@
 #include "epobvh/core/binary_reader.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/hash.h"
+#include "epobvh/core/walk.h"
 
 namespace epobvh {
 
@@ -96,14 +97,16 @@ BvhFile read_bvh(const std::string& path) {
   if (r.get<std::uint64_t>("the checksum") != checksum(r.data().data(), sum_at))
     r.fail(sum_at, "checksum mismatch: the file is corrupt");
 
-  // Indices are checked here so that a damaged (or hand-made) file cannot send a reader out of
-  // bounds later; geometric checks need the scene and are validate()'s.
+  // The structure is checked here so that a damaged (or hand-made) file cannot send a reader out
+  // of bounds, or a walk round a shared subtree twice, later; geometric checks need the scene and
+  // are validate()'s. A fault is reported at the node whose index is wrong.
   const std::size_t nodes_at = sum_at - 4ull * refs - 32ull * nodes;
-  for (std::uint32_t i = 0; i < nodes; ++i) {
-    const BvhNode& n = f.bvh.nodes[i];
-    const bool ok = n.is_leaf() ? std::uint64_t(n.index) + n.count <= refs
-                                : n.index > i && std::uint64_t(n.index) + 1 < nodes;
-    if (!ok) r.fail(nodes_at + 32ull * i, fmt::format("node {} points out of range", i));
+  if (const std::optional<TreeFault> fault = walk_tree(f.bvh, [](const WalkNode&) {})) {
+    const bool range =
+        fault->kind == TreeFault::Kind::leaf_refs || fault->kind == TreeFault::Kind::children;
+    r.fail(
+        nodes_at + 32ull * fault->node,
+        range ? fmt::format("node {} points out of range", fault->node) : describe(*fault, f.bvh));
   }
   for (std::uint32_t k = 0; k < refs; ++k)
     if (f.bvh.refs[k] >= f.bvh.triangle_count)

@@ -217,6 +217,23 @@ TEST(BvhIo, OutOfRangeIndicesAreReportedWithTheirOffset) {
       << msg;
 }
 
+// Indices in range are not enough: the nodes must form one tree.
+TEST(BvhIo, SharedAndUnreachableNodesAreReportedWithTheirOffset) {
+  Bvh shared = hand_tree();
+  shared.nodes[1] = test::inner({0, 0, 0}, {3, 3, 1}, 3);  // nodes 1 and 2 share children 3, 4
+  std::string msg = error_for(shared);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 3 is reached twice", kNodesAt + 64)),
+            std::string::npos)
+      << msg;
+
+  Bvh extra = hand_tree();
+  extra.nodes.push_back(extra.nodes[1]);
+  msg = error_for(extra);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 5 is not reachable from the root", kNodesAt + 160)),
+            std::string::npos)
+      << msg;
+}
+
 TEST(BvhIo, MissingAndUnwritableFiles) {
   test::TempDir dir;
   const std::string missing = dir.file("none.bvh");

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "epobvh/core/error.h"
+#include "epobvh/core/walk.h"
 #include "epobvh/metrics/watertight.h"
 
 namespace epobvh {
@@ -46,25 +47,15 @@ struct SlabRay {
   }
 };
 
-std::uint32_t inner_depth(const Bvh& bvh) {
-  std::uint32_t d = 0;
-  const std::vector<std::uint32_t> depth = depths(bvh);
-  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
-    if (bvh.nodes[i].is_leaf()) d = std::max(d, depth[i]);
-  return d;
-}
-
 }  // namespace
 
 Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
     : nodes_(bvh.nodes), ids_(bvh.refs) {
   if (nodes_.empty()) throw InputError("cannot trace an empty tree");
-  for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    const BvhNode& n = nodes_[i];
-    const std::uint64_t end = std::uint64_t(n.index) + (n.is_leaf() ? n.count : 2);
-    if (end > (n.is_leaf() ? ids_.size() : nodes_.size()) || (!n.is_leaf() && n.index <= i))
-      throw InputError(fmt::format("tree node {} points outside the tree", i));
-  }
+  // The deepest leaf sizes the traversal stack.
+  walk_proper_tree(bvh, "cannot trace the tree", [&](const WalkNode& w) {
+    if (nodes_[w.index].is_leaf()) depth_ = std::max(depth_, w.depth);
+  });
   tris_.reserve(ids_.size());
   for (std::uint32_t id : ids_) {
     if (id >= triangles.size())
@@ -72,7 +63,6 @@ Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
           fmt::format("tree refers to triangle {} of a scene of {}", id, triangles.size()));
     tris_.push_back(triangles[id]);
   }
-  depth_ = inner_depth(bvh);
 }
 
 Hit Traverser::intersect(const Ray& ray, RayCounts& counts) const {

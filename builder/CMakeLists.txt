@@ -1,3 +1,4 @@
+# Embree is public: epobvh/builder/embree_device.h, which metrics uses too, exposes its C API.
 epobvh_add_library(builder
-  PUBLIC epobvh::core
-  PRIVATE embree fmt::fmt)
+  PUBLIC epobvh::core embree
+  PRIVATE fmt::fmt)

@@ -6,7 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "embree_device.h"
+#include "epobvh/builder/embree_device.h"
 #include "epobvh/core/clip.h"
 #include "epobvh/core/error.h"
 

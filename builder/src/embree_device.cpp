@@ -1,4 +1,4 @@
-#include "embree_device.h"
+#include "epobvh/builder/embree_device.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,14 @@ namespace epobvh::detail {
 
 namespace {
 
-const char* error_name(RTCError code) {
+[[noreturn]] void fail(const std::string& what, RTCError code, const std::string& message) {
+  throw std::runtime_error(
+      fmt::format("{}: Embree error {}: {}", what, embree_error_name(code), message));
+}
+
+}  // namespace
+
+const char* embree_error_name(RTCError code) {
   switch (code) {
     case RTC_ERROR_NONE:
       return "RTC_ERROR_NONE";
@@ -28,14 +35,15 @@ const char* error_name(RTCError code) {
   return "unknown Embree error code";
 }
 
-}  // namespace
+EmbreeDevice::EmbreeDevice(int threads)
+    : EmbreeDevice(threads > 0 ? fmt::format("threads={}", threads) : std::string()) {}
 
-EmbreeDevice::EmbreeDevice(int threads) {
-  const std::string config = threads > 0 ? fmt::format("threads={}", threads) : std::string();
+EmbreeDevice::EmbreeDevice(const std::string& config) {
   device_ = rtcNewDevice(config.c_str());
+  // Without a device there is no callback: Embree keeps the code per thread, and no message.
   if (!device_)
-    throw std::runtime_error(fmt::format("rtcNewDevice(\"{}\") failed: {}", config,
-                                         error_name(rtcGetDeviceError(nullptr))));
+    fail(fmt::format("rtcNewDevice(\"{}\")", config), rtcGetDeviceError(nullptr),
+         "no device was made");
   rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
 }
 
@@ -51,8 +59,7 @@ void EmbreeDevice::on_error(void* self, RTCError code, const char* message) {
 
 void EmbreeDevice::check(const char* what) const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (code_ == RTC_ERROR_NONE) return;
-  throw std::runtime_error(fmt::format("{} failed: {}: {}", what, error_name(code_), message_));
+  if (code_ != RTC_ERROR_NONE) fail(what, code_, message_);
 }
 
 }  // namespace epobvh::detail

@@ -1,57 +1,40 @@
 #include "epobvh/metrics/embree_reference.h"
 
 #include <embree3/rtcore.h>
-#include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <string>
 
+#include "epobvh/builder/embree_device.h"
 #include "epobvh/core/parallel.h"
 
 namespace epobvh {
 
-namespace {
-
-void on_error(void* user, RTCError code, const char* message) {
-  auto* first = static_cast<std::string*>(user);
-  if (first->empty()) *first = fmt::format("Embree error {}: {}", int(code), message);
-}
-
-}  // namespace
-
 struct EmbreeReference::Impl {
-  std::string error;
-  RTCDevice device = nullptr;
+  detail::EmbreeDevice device;
   RTCScene scene = nullptr;
 
-  void check() const {
-    if (!error.empty()) throw std::runtime_error(error);
-  }
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
   }
 };
 
 EmbreeReference::EmbreeReference(const std::vector<Triangle>& triangles)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.device = rtcNewDevice(nullptr);
-  if (!m.device) throw std::runtime_error("Embree: rtcNewDevice failed");
-  rtcSetDeviceErrorFunction(m.device, on_error, &m.error);
-  m.scene = rtcNewScene(m.device);
+  m.scene = rtcNewScene(m.device.get());
+  m.device.check("rtcNewScene");
   rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry geom = rtcNewGeometry(m.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
   const std::size_t n = triangles.size();
   // Embree pads buffers it allocates itself so that its 16-byte loads stay inside them.
   auto* v = static_cast<float*>(
       rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 3 * n));
   auto* idx = static_cast<std::uint32_t*>(
       rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, n));
-  m.check();
+  m.device.check("rtcSetNewGeometryBuffer");
   for (std::size_t i = 0; i < n; ++i) {
     std::memcpy(v + 9 * i, &triangles[i], sizeof(Triangle));
     for (int k = 0; k < 3; ++k) idx[3 * i + k] = std::uint32_t(3 * i + k);
@@ -60,7 +43,7 @@ EmbreeReference::EmbreeReference(const std::vector<Triangle>& triangles)
   rtcAttachGeometry(m.scene, geom);
   rtcReleaseGeometry(geom);
   rtcCommitScene(m.scene);
-  m.check();
+  m.device.check("rtcCommitScene");
 }
 
 EmbreeReference::~EmbreeReference() = default;
@@ -96,7 +79,7 @@ EmbreeReference::Result EmbreeReference::trace(const RaySet& rays) const {
     }
   });
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  impl_->check();
+  impl_->device.check(occlusion ? "rtcOccluded1" : "rtcIntersect1");
   return out;
 }
 

@@ -25,7 +25,7 @@ SceneSummary summarize(const Scene& scene) {
 }
 
 std::uint64_t fingerprint(const std::vector<Triangle>& triangles) {
-  // The hash of the count, then of each chunk's hash in order (docs/bvh-format.md).
+  // docs/bvh-format.md fixes this hash: the count, then each 65,536-triangle chunk's own hash.
   Fnv1a whole;
   whole.value(std::uint64_t(triangles.size()));
   const auto chunk_hash = [&](std::size_t b, std::size_t e) {

@@ -1,11 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Helpers every test suite shares: where the real scenes are, small scenes, temp files.
+# Helpers every test suite shares: where the real scenes and the docs are, small scenes, temp
+# files.
 add_library(epobvh_test_support INTERFACE)
 target_include_directories(epobvh_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(epobvh_test_support INTERFACE
   EPOBVH_SCENES_DIR="${EPOBVH_SCENES_DIR}"
+  EPOBVH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EPOBVH_CLI="$<TARGET_FILE:epobvh_cli>")
 target_link_libraries(epobvh_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
@@ -26,7 +28,7 @@ epobvh_add_test_suite(builder epobvh::builder epobvh::metrics fmt::fmt)
 epobvh_add_test_suite(metrics epobvh::builder epobvh::metrics fmt::fmt embree)
 epobvh_add_test_suite(fit epobvh::fit fmt::fmt)
 epobvh_add_test_suite(experiments epobvh::experiments fmt::fmt nlohmann_json::nlohmann_json)
-epobvh_add_test_suite(cli epobvh::core epobvh::metrics epobvh::fit fmt::fmt nlohmann_json::nlohmann_json)
+epobvh_add_test_suite(cli epobvh::core epobvh::builder epobvh::metrics epobvh::fit fmt::fmt nlohmann_json::nlohmann_json)
 if(TARGET test_cli)
   add_dependencies(test_cli epobvh_cli)
 endif()

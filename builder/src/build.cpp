@@ -6,6 +6,7 @@
 
 #include "epobvh/builder/embree_builder.h"
 #include "epobvh/builder/epo_builder.h"
+#include "epobvh/builder/option_table.h"
 #include "epobvh/builder/sah_builders.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
@@ -59,25 +60,14 @@ const std::vector<BuilderInfo>& builders() {
 }
 
 void check(const BuildOptions& o) {
-  auto bad = [](const char* opt, auto value, const char* want) {
-    throw InputError(fmt::format("option {} = {}: {}", opt, value, want));
-  };
-  if (o.max_leaf < 1 || o.max_leaf > 32) bad("--max-leaf", o.max_leaf, "must be in [1, 32]");
-  if (o.min_leaf < 1 || o.min_leaf > o.max_leaf)
-    bad("--min-leaf", o.min_leaf, "must be in [1, --max-leaf]");
-  if (o.bins < 2 || o.bins > 256) bad("--bins", o.bins, "must be in [2, 256]");
-  if (!(o.cost.c_t > 0) || !std::isfinite(o.cost.c_t)) bad("--ct", o.cost.c_t, "must be > 0");
-  if (!(o.cost.c_i > 0) || !std::isfinite(o.cost.c_i)) bad("--ci", o.cost.c_i, "must be > 0");
-  if (!(o.alpha >= 0 && o.alpha <= 1)) bad("--alpha", o.alpha, "must be in [0, 1]");
-  if (!(o.spatial_budget >= 0 && o.spatial_budget <= 4))
-    bad("--spatial-budget", o.spatial_budget, "must be in [0, 4]");
-  if (!(o.spatial_overlap_threshold >= 0 && o.spatial_overlap_threshold <= 1))
-    bad("--spatial-overlap", o.spatial_overlap_threshold, "must be in [0, 1]");
-  if (!(o.max_refs == 0 || (o.max_refs >= 1 && o.max_refs <= 8)))
-    bad("--max-refs", o.max_refs, "must be 0 (no cap) or in [1, 8]");
-  if (!(o.presplit_budget >= 0 && o.presplit_budget <= 4))
-    bad("--presplit", o.presplit_budget, "must be in [0, 4]");
-  if (o.threads < 0) bad("--threads", o.threads, "must be >= 0 (0: all cores)");
+  for (const BuildOption& row : build_options())
+    if (row.numeric() && !row.in_range(to_number(row.get(o))))
+      throw row.error(row.text(o), row.requirement());
+  if (o.min_leaf > o.max_leaf) {
+    const BuildOption& min_leaf = *find_build_option("min_leaf");
+    throw min_leaf.error(min_leaf.text(o),
+                         fmt::format("must be in [1, {}]", find_build_option("max_leaf")->flag()));
+  }
 }
 
 Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,

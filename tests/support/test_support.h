@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace epobvh::test {
@@ -29,6 +31,14 @@ inline std::string shared_scene(const std::string& file) {
 #define EPOBVH_REQUIRE_SHARED_SCENE(var, file)                \
   const std::string var = ::epobvh::test::shared_scene(file); \
   if (var.empty()) GTEST_SKIP() << "shared scene " << (file) << " not available"
+
+// A file of the source tree (docs/cli.md), as text; "" when it cannot be read.
+inline std::string source_text(const std::string& relative) {
+  std::ifstream in(std::string(EPOBVH_SOURCE_DIR) + "/" + relative, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 // A fresh temporary directory per test, removed at the end.
 class TempDir {

@@ -7,37 +7,38 @@
 
 namespace epobvh {
 
-// Options shared by every builder, with the same names as the CLI flags. A builder ignores what it
-// has no use for (the Embree builders use no bins, `median` no costs).
+// Options shared by every builder. Their keys, flags, ranges, help and the builders that read them
+// are in option_table.h; a builder ignores what it has no use for (the Embree builders use no
+// bins, `median` no costs). The comments name the table's keys.
 struct BuildOptions {
-  CostConstants cost;  // --ct, --ci
-  int max_leaf = 4;    // --max-leaf: a leaf never holds more references
-  int min_leaf = 1;    // --min-leaf: nodes this small become leaves without a split search
-  int bins = 32;       // --bins
-  // --alpha: the EPO weight of the `epo` builder's split cost, 0.25 measured best with and without
-  // spatial splits (docs/results.md). 0 gives exactly the `sah` tree.
+  CostConstants cost;  // ct, ci
+  int max_leaf = 4;    // a leaf never holds more references
+  int min_leaf = 1;    // nodes this small become leaves without a split search
+  int bins = 32;
+  // The EPO weight of the `epo` builder's split cost, 0.25 measured best with and without spatial
+  // splits (docs/results.md). 0 gives exactly the `sah` tree.
   double alpha = 0.25;
   // The `epo` builder's splitting (docs/builder.md). Budgets are extra references as a fraction
   // of the triangle count.
-  bool spatial_splits = false;  // --spatial-splits
-  // --spatial-budget: at most this many extra references per triangle. Children share what is
-  // left by their sizes, so about half of it is spent: 1.0 kept every measured tree within 1.5
-  // references per triangle (docs/results.md); 0.5 bounds them by 1.5 on any scene.
+  bool spatial_splits = false;
+  // At most this many extra references per triangle. Children share what is left by their sizes,
+  // so about half of it is spent: 1.0 kept every measured tree within 1.5 references per triangle
+  // (docs/results.md); 0.5 bounds them by 1.5 on any scene.
   double spatial_budget = 1.0;
-  // --spatial-overlap: SBVH's alpha, of A(root), SBVH's value (1e-4 helps tilted, hurts the
-  // large scenes: docs/results.md, table 2).
+  // spatial_overlap: SBVH's alpha, of A(root), SBVH's value (1e-4 helps tilted, hurts the large
+  // scenes: docs/results.md, table 2).
   double spatial_overlap_threshold = 1e-5;
-  // --max-refs: with spatial splits, at most this many references per triangle in the tree
-  // (issue 5's bound); a tree over it is rebuilt with a smaller budget. 0: no cap.
+  // With spatial splits, at most this many references per triangle in the tree; a tree over it
+  // is rebuilt with a smaller budget. 0: no cap.
   double max_refs = 1.5;
-  bool spatial_unsplit = true;      // --no-unsplit turns SBVH reference unsplitting off
-  double presplit_budget = 0.0;     // --presplit BUDGET
-  bool presplit_by_overlap = true;  // --presplit-priority overlap|area
-  // --epo-weight depth|plain; unset: depth with object splits only, plain with spatial splits
+  bool spatial_unsplit = true;  // no_unsplit turns SBVH reference unsplitting off
+  double presplit_budget = 0.0;
+  bool presplit_by_overlap = true;  // presplit_priority overlap|area
+  // epo_weight depth|plain; auto (unset): depth with object splits only, plain with spatial splits
   // (docs/results.md: plain weights explode the SAH of object splits, pay with spatial ones).
   std::optional<bool> epo_depth_weight;
-  int threads = 0;         // --threads: 0 = all cores; trees are identical for every value
-  std::uint64_t seed = 1;  // --seed
+  int threads = 0;         // 0 = all cores; trees are identical for every value
+  std::uint64_t seed = 1;  // of the rays: no builder is random
 };
 
 // The weight the `epo` builder uses: the option, or its default for the splitting chosen.

@@ -1,0 +1,389 @@
+#include "epobvh/builder/option_table.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <type_traits>
+#include <utility>
+
+#include "epobvh/builder/build.h"
+#include "epobvh/core/error.h"
+
+namespace epobvh {
+
+namespace {
+
+template <typename T>
+OptionValue to_value(T x) {
+  if constexpr (std::is_same_v<T, bool>)
+    return x;
+  else if constexpr (std::is_floating_point_v<T>)
+    return double(x);
+  else if constexpr (std::is_signed_v<T>)
+    return std::int64_t(x);
+  else
+    return std::uint64_t(x);
+}
+
+// The value as a T, when it is of T's kind and T can hold it.
+template <typename T>
+std::optional<T> fit(const OptionValue& v) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (const bool* b = std::get_if<bool>(&v)) return *b;
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (const double* d = std::get_if<double>(&v)) return *d;
+    if (std::holds_alternative<std::int64_t>(v) || std::holds_alternative<std::uint64_t>(v))
+      return to_number(v);
+  } else {
+    if (const auto* i = std::get_if<std::int64_t>(&v); i && std::in_range<T>(*i)) return T(*i);
+    if (const auto* u = std::get_if<std::uint64_t>(&v); u && std::in_range<T>(*u)) return T(*u);
+  }
+  return std::nullopt;
+}
+
+// A field of BuildOptions: a member pointer, or a lambda for a nested one (cost.c_t).
+template <typename Field>
+OptionAccess field(Field f) {
+  using T = std::remove_cvref_t<std::invoke_result_t<Field&, BuildOptions&>>;
+  return {[f](const BuildOptions& o) { return to_value(std::invoke(f, o)); },
+          [f](BuildOptions& o, const OptionValue& v) {
+            const std::optional<T> x = fit<T>(v);
+            if (x) std::invoke(f, o) = *x;
+            return x.has_value();
+          }};
+}
+
+// A flag that turns a field that is on by default off (--no-unsplit), so that every flag is off
+// unless given.
+OptionAccess negated(bool BuildOptions::*f) {
+  return {[f](const BuildOptions& o) -> OptionValue { return !(o.*f); },
+          [f](BuildOptions& o, const OptionValue& v) {
+            const bool* b = std::get_if<bool>(&v);
+            if (b) o.*f = !*b;
+            return b != nullptr;
+          }};
+}
+
+using Builders = std::vector<std::string_view>;
+
+BuildOption row(std::string_view key, OptionKind kind, OptionAccess access, OptionRange range,
+                Builders builders, std::string_view help) {
+  return {.key = key,
+          .kind = kind,
+          .range = range,
+          .builders = std::move(builders),
+          .help = help,
+          .access = std::move(access)};
+}
+
+template <typename Field>
+BuildOption integer(std::string_view key, Field f, OptionRange r, Builders b,
+                    std::string_view help) {
+  return row(key, OptionKind::integer, field(f), r, std::move(b), help);
+}
+
+template <typename Field>
+BuildOption number(std::string_view key, Field f, OptionRange r, Builders b,
+                   std::string_view help) {
+  return row(key, OptionKind::number, field(f), r, std::move(b), help);
+}
+
+BuildOption flag(std::string_view key, OptionAccess a, Builders b, std::string_view help) {
+  return row(key, OptionKind::flag, std::move(a), {}, std::move(b), help);
+}
+
+// A choice: the names, in order, and the field's value for each.
+template <typename Field, typename T>
+BuildOption choice(std::string_view key, Field f,
+                   std::vector<std::pair<std::string_view, T>> values, Builders b,
+                   std::string_view help) {
+  BuildOption r = row(key, OptionKind::choice, {}, {}, std::move(b), help);
+  for (const auto& [name, value] : values) r.choices.push_back(name);
+  r.access.get = [f, values](const BuildOptions& o) -> OptionValue {
+    for (const auto& [name, value] : values)
+      if (std::invoke(f, o) == value) return std::string(name);
+    return std::string("?");
+  };
+  r.access.set = [f, values](BuildOptions& o, const OptionValue& v) {
+    const std::string* s = std::get_if<std::string>(&v);
+    for (const auto& [name, value] : values)
+      if (s && *s == name) {
+        std::invoke(f, o) = value;
+        return true;
+      }
+    return false;
+  };
+  return r;
+}
+
+BuildOption when(bool (*matters)(const BuildOptions&), BuildOption r) {
+  r.matters = matters;
+  return r;
+}
+
+BuildOption set_in(ConfigTable table, BuildOption r) {
+  r.config = table;
+  return r;
+}
+
+bool spatial(const BuildOptions& o) { return o.spatial_splits; }
+bool presplitting(const BuildOptions& o) { return o.presplit_budget > 0; }
+
+const Builders all = {"all"};
+const Builders epo = {"epo"};
+// median cuts at the object median, embree-low sorts by Morton code: no costs, no bins.
+const Builders costed = {"sah", "sweep", "embree-medium", "embree-high", "epo"};
+// embree-low takes max_leaf for both of its leaf limits (docs/builders.md).
+const Builders min_leaf_users = {"sah", "sweep", "median", "embree-medium", "embree-high", "epo"};
+constexpr OptionRange positive = {.min = 0, .above_min = true};
+
+std::vector<BuildOption> rows() {
+  using O = BuildOptions;
+  using Weight = std::optional<bool>;
+  auto c_t = [](auto& o) -> auto& { return o.cost.c_t; };
+  auto c_i = [](auto& o) -> auto& { return o.cost.c_i; };
+  return {
+      integer("max_leaf", &O::max_leaf, {1, 32}, all,
+              "largest leaf, in references (32: Embree's limit)"),
+      integer("min_leaf", &O::min_leaf, {1, 32}, min_leaf_users,
+              "nodes with at most this many references become leaves without a split search "
+              "(at most --max-leaf)"),
+      integer("bins", &O::bins, {2, 256}, {"sah", "epo"}, "bins per axis of the binned search"),
+      set_in(ConfigTable::costs,
+             number("ct", c_t, positive, costed,
+                    "c_t, the cost of visiting an inner node (Aila et al. 2013); also of the "
+                    "metrics")),
+      set_in(ConfigTable::costs,
+             number("ci", c_i, positive, costed,
+                    "c_i, the cost of a ray-triangle test; also of the metrics")),
+      number("alpha", &O::alpha, {0, 1}, epo, "EPO weight of the split cost (0: the sah tree)"),
+      flag("spatial_splits", field(&O::spatial_splits), epo, "EPO-aware spatial splits (SBVH)"),
+      when(spatial, number("spatial_budget", &O::spatial_budget, {0, 4}, epo,
+                           "extra references spatial splits may add, as a fraction of the "
+                           "triangles; about half is spent")),
+      when(spatial, number("spatial_overlap", &O::spatial_overlap_threshold, {0, 1}, epo,
+                           "try a spatial split where the children's boxes overlap more than this "
+                           "fraction of A(root) (SBVH's alpha)")),
+      when(spatial, number("max_refs", &O::max_refs, {1, 8, false, "no cap"}, epo,
+                           "with spatial splits, at most this many references per triangle; a "
+                           "tree over it is rebuilt with a smaller budget")),
+      when(spatial, flag("no_unsplit", negated(&O::spatial_unsplit), epo,
+                         "no SBVH reference unsplitting: a straddling reference always goes to "
+                         "both sides")),
+      number("presplit_budget", &O::presplit_budget, {0, 4}, epo,
+             "pre-split triangles up to this many extra references, as a fraction of the "
+             "triangles"),
+      when(
+          presplitting,
+          choice("presplit_priority", &O::presplit_by_overlap,
+                 std::vector<std::pair<std::string_view, bool>>{{"overlap", true}, {"area", false}},
+                 epo,
+                 "which triangles to pre-split first: overlap (most foreign surface in their "
+                 "box) or area")),
+      choice("epo_weight", &O::epo_depth_weight,
+             std::vector<std::pair<std::string_view, Weight>>{
+                 {"auto", std::nullopt}, {"depth", true}, {"plain", false}},
+             epo,
+             "weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); auto: depth, "
+             "plain with spatial splits"),
+      set_in(ConfigTable::none,
+             integer("threads", &O::threads, {0, 65536, false, "all cores"}, {},
+                     "worker threads; every tree and result is the same for every value")),
+      integer("seed", &O::seed, {.min = 0}, {},
+              "seed of everything random (the rays; no builder is random)"),
+  };
+}
+
+std::string number_text(double x) { return fmt::format("{}", x); }
+
+bool within(const OptionRange& r, double v) {
+  return (r.above_min ? v > r.min : v >= r.min) && v <= r.max;
+}
+
+}  // namespace
+
+std::string to_string(const OptionValue& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, std::string>)
+          return x;
+        else
+          return fmt::format("{}", x);
+      },
+      v);
+}
+
+double to_number(const OptionValue& v) {
+  return std::visit(
+      [](const auto& x) -> double {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, std::string>)
+          return NAN;
+        else
+          return double(x);
+      },
+      v);
+}
+
+std::string BuildOption::flag() const {
+  std::string f = "--" + std::string(key);
+  std::replace(f.begin(), f.end(), '_', '-');
+  return f;
+}
+
+bool BuildOption::used_by(std::string_view builder) const {
+  return std::any_of(builders.begin(), builders.end(),
+                     [&](std::string_view b) { return b == "all" || b == builder; });
+}
+
+std::string BuildOption::builders_text() const {
+  std::vector<std::string> users, others;
+  for (const BuilderInfo& b : epobvh::builders())
+    (used_by(b.name) ? users : others).push_back(b.name);
+  if (users.empty()) return "none";
+  if (others.empty()) return "all";
+  if (others.size() < users.size()) return fmt::format("all but {}", fmt::join(others, ", "));
+  return fmt::format("{}", fmt::join(users, ", "));
+}
+
+void BuildOption::set(BuildOptions& o, const OptionValue& v) const {
+  if (access.set(o, v)) return;
+  const bool integral =
+      std::holds_alternative<std::int64_t>(v) || std::holds_alternative<std::uint64_t>(v);
+  const bool right_kind = kind == OptionKind::integer ? integral
+                          : kind == OptionKind::number
+                              ? integral || std::holds_alternative<double>(v)
+                              : true;
+  // A number of the right kind that the field cannot hold (a negative seed) is out of the range.
+  throw error(to_string(v), right_kind ? requirement() : kind_requirement());
+}
+
+InputError BuildOption::error(std::string_view value, std::string_view why) const {
+  return InputError(fmt::format("option {} = {}: {}", flag(), value, why));
+}
+
+std::string BuildOption::text(const BuildOptions& o) const { return to_string(get(o)); }
+
+namespace {
+
+template <typename T>
+std::optional<T> parse_whole(std::string_view s, bool* overflow = nullptr) {
+  T x{};
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (overflow) *overflow = ec == std::errc::result_out_of_range && end == s.data() + s.size();
+  if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+  return x;
+}
+
+// int64 where it fits, uint64 above (seeds); `overflow` tells an integer beyond both from text
+// that is no integer.
+std::optional<OptionValue> parse_integer(std::string_view s, bool& overflow) {
+  if (!s.empty() && s[0] == '-') {
+    if (auto i = parse_whole<std::int64_t>(s, &overflow)) return *i;
+    return std::nullopt;
+  }
+  const auto u = parse_whole<std::uint64_t>(s, &overflow);
+  if (!u) return std::nullopt;
+  if (std::in_range<std::int64_t>(*u)) return std::int64_t(*u);
+  return *u;
+}
+
+}  // namespace
+
+OptionValue BuildOption::parse(std::string_view s) const {
+  std::optional<OptionValue> v;
+  std::string want = requirement();
+  bool overflow = false;
+  switch (kind) {
+    case OptionKind::integer:
+      v = parse_integer(s, overflow);
+      if (overflow && !std::isfinite(range.max))
+        want = fmt::format("must be at most {}", std::numeric_limits<std::uint64_t>::max());
+      else if (!overflow)
+        want = kind_requirement();
+      break;
+    case OptionKind::number:
+      if (auto d = parse_whole<double>(s)) v = *d;
+      want = kind_requirement();
+      break;
+    case OptionKind::flag:
+      if (s == "true" || s == "false") v = s == "true";
+      break;
+    case OptionKind::choice:
+      if (std::find(choices.begin(), choices.end(), s) != choices.end()) v = std::string(s);
+      break;
+  }
+  if (!v) throw error(s, want);
+  return *v;
+}
+
+bool BuildOption::in_range(double v) const {
+  return std::isfinite(v) && ((!range.zero_means.empty() && v == 0) || within(range, v));
+}
+
+std::string BuildOption::kind_requirement() const {
+  if (kind == OptionKind::integer) return "must be an integer";
+  if (kind == OptionKind::number) return "must be a number";
+  return requirement();
+}
+
+std::string BuildOption::requirement() const {
+  if (kind == OptionKind::flag) return "must be true or false";
+  if (kind == OptionKind::choice) return fmt::format("must be one of {}", fmt::join(choices, ", "));
+  const bool lo = std::isfinite(range.min), hi = std::isfinite(range.max);
+  std::string in;
+  if (lo && hi)
+    in = fmt::format("in {}{}, {}]", range.above_min ? "(" : "[", number_text(range.min),
+                     number_text(range.max));
+  else if (lo)
+    in = fmt::format("{} {}", range.above_min ? ">" : ">=", number_text(range.min));
+  else
+    in = hi ? "<= " + number_text(range.max) : "finite";
+  if (range.zero_means.empty()) return "must be " + in;
+  const bool zero_inside = within(range, 0);
+
+  if (!zero_inside) return fmt::format("must be 0 ({}) or {}", range.zero_means, in);
+  return fmt::format("must be {} (0: {})", in, range.zero_means);
+}
+
+std::string BuildOption::value_name() const {
+  switch (kind) {
+    case OptionKind::integer:
+      return "INT";
+    case OptionKind::number:
+      return "FLOAT";
+    case OptionKind::choice:
+      return fmt::format("{}", fmt::join(choices, "|"));
+    case OptionKind::flag:
+      break;
+  }
+  return "";
+}
+
+const std::vector<BuildOption>& build_options() {
+  static const std::vector<BuildOption> table = rows();
+  return table;
+}
+
+const BuildOption* find_build_option(std::string_view key) {
+  for (const BuildOption& row : build_options())
+    if (row.key == key) return &row;
+  return nullptr;
+}
+
+std::string build_option_keys() {
+  std::string s;
+  for (const BuildOption& row : build_options())
+    s += (s.empty() ? "" : ", ") + std::string(row.key);
+  return s;
+}
+
+BuildOptions resolved(BuildOptions o) {
+  o.epo_depth_weight = uses_depth_weight(o);
+  return o;
+}
+
+}  // namespace epobvh

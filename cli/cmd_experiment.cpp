@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "common.h"
 #include "epobvh/experiments/report.h"
 #include "epobvh/experiments/run.h"
 
@@ -11,7 +12,7 @@ namespace {
 void add_run(CLI::App& parent) {
   struct Args {
     std::string config, out;
-    int threads = 0;
+    BuildOptions options;  // only --threads: the trees' options are the config's
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = parent.add_subcommand(
@@ -22,12 +23,11 @@ void add_run(CLI::App& parent) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "results folder (default: out/<config name>)");
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
-      ->capture_default_str();
+  add_build_options(*cmd, args->options, {"threads"});
   cmd->callback([args] {
     const std::string out = args->out.empty() ? default_out_dir(args->config) : args->out;
     RunOptions o;
-    o.threads = args->threads;
+    o.threads = args->options.threads;
     const RunSummary s = run_experiment(args->config, out, o);
     fmt::print("{} cells ({} computed, {} kept from earlier runs), {} rows in {:.1f} s\n", s.cells,
                s.computed, s.skipped, s.rows, s.seconds);

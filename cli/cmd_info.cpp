@@ -10,16 +10,16 @@ namespace epobvh::cli {
 void add_info_command(CLI::App& app) {
   struct Args {
     std::string path;
-    CostConstants cost;
+    BuildOptions options;  // only the costs: --ct, --ci
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("info", "print the summary of a .bvh file");
   cmd->add_option("BVH", args->path, "a .bvh file")->required();
-  cmd->add_option("--ct", args->cost.c_t, "c_t for the SAH")->capture_default_str();
-  cmd->add_option("--ci", args->cost.c_i, "c_i for the SAH")->capture_default_str();
+  add_build_options(*cmd, args->options, {"ct", "ci"});
   cmd->callback([args] {
     const BvhFile f = read_bvh(args->path);
-    const TreeStats st = tree_stats(f.bvh, args->cost);
+    const CostConstants& cost = args->options.cost;
+    const TreeStats st = tree_stats(f.bvh, cost);
     fmt::print("file         {}\n", args->path);
     fmt::print("built by     {}\n", f.builder);
     fmt::print("scene        {} triangles, fingerprint {:016x}\n", f.bvh.triangle_count,
@@ -28,7 +28,7 @@ void add_info_command(CLI::App& app) {
     fmt::print("references   {} ({:.3f} per triangle)\n", st.refs,
                double(st.refs) / f.bvh.triangle_count);
     fmt::print("depth        max {}, mean leaf depth {:.2f}\n", st.max_depth, st.mean_leaf_depth);
-    fmt::print("SAH          {:.4f} (c_t {}, c_i {})\n", st.sah, args->cost.c_t, args->cost.c_i);
+    fmt::print("SAH          {:.4f} (c_t {}, c_i {})\n", st.sah, cost.c_t, cost.c_i);
     fmt::print("leaf sizes  ");
     for (std::size_t k = 1; k < st.leaf_sizes.size(); ++k)
       if (st.leaf_sizes[k]) fmt::print(" {}:{}", k, st.leaf_sizes[k]);

@@ -4,56 +4,65 @@
 #include <fmt/ranges.h>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/option_table.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/validate.h"
 
 namespace epobvh::cli {
 
+namespace {
+
+std::string help_text(const BuildOption& row) {
+  const std::string users = row.builders_text();
+  if (users == "all" || users == "none") return std::string(row.help);
+  return fmt::format("{}: {}", users, row.help);
+}
+
+// Text that is no value of the option is a command-line error, as for any other option; a value
+// out of range is bad input, which check() reports when the tree is built.
+CLI::Validator value_check(const BuildOption& row) {
+  return CLI::Validator(
+      [&row](std::string& s) {
+        try {
+          row.parse(s);
+          return std::string();
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+      },
+      "");
+}
+
+void add_table_option(CLI::App& cmd, BuildOptions& o, const BuildOption& row) {
+  if (row.kind == OptionKind::flag) {
+    cmd.add_flag_function(
+        row.flag(), [&o, &row](std::int64_t n) { row.set(o, n > 0); }, help_text(row));
+    return;
+  }
+  cmd.add_option_function<std::string>(
+         row.flag(), [&o, &row](const std::string& s) { row.set_text(o, s); }, help_text(row))
+      ->check(value_check(row))
+      ->type_name(row.value_name())
+      ->default_str(row.text(BuildOptions{}));
+}
+
+}  // namespace
+
 void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* alpha) {
-  cmd.add_option("--max-leaf", o.max_leaf, "largest leaf (references)")->capture_default_str();
-  cmd.add_option("--min-leaf", o.min_leaf, "nodes this small become leaves")->capture_default_str();
-  cmd.add_option("--bins", o.bins, "bins per axis of the binned builders")->capture_default_str();
-  cmd.add_option("--ct", o.cost.c_t, "c_t: cost of an inner-node visit")->capture_default_str();
-  cmd.add_option("--ci", o.cost.c_i, "c_i: cost of a triangle test")->capture_default_str();
-  if (alpha)
-    cmd.add_option("--alpha", *alpha,
-                   "EPO weight of the epo builder's split cost and of the predictor (default: "
-                   "each its own, docs/cli.md)");
-  else
-    cmd.add_option("--alpha", o.alpha, "EPO weight of the epo builder's split cost")
-        ->capture_default_str();
-  cmd.add_flag("--spatial-splits", o.spatial_splits, "epo: EPO-aware spatial splits (SBVH)");
-  cmd.add_option("--spatial-budget", o.spatial_budget,
-                 "epo: extra references from spatial splits, as a fraction of the triangles")
-      ->capture_default_str();
-  cmd.add_option("--spatial-overlap", o.spatial_overlap_threshold,
-                 "epo: try spatial splits where the children overlap more than this fraction of "
-                 "A(root)")
-      ->capture_default_str();
-  cmd.add_option("--max-refs", o.max_refs,
-                 "epo: with spatial splits, at most this many references per triangle (0: no cap)")
-      ->capture_default_str();
-  cmd.add_option("--presplit", o.presplit_budget,
-                 "epo: pre-split triangles up to this many extra references (fraction of the "
-                 "triangles)")
-      ->capture_default_str();
-  cmd.add_option_function<std::string>(
-         "--presplit-priority",
-         [&o](const std::string& s) { o.presplit_by_overlap = s == "overlap"; },
-         "epo: which triangles to pre-split first: overlap (foreign surface) or area")
-      ->check(CLI::IsMember({"overlap", "area"}))
-      ->default_str("overlap");
-  cmd.add_option_function<std::string>(
-         "--epo-weight", [&o](const std::string& s) { o.epo_depth_weight = s == "depth"; },
-         "epo: weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); default: "
-         "depth, plain with --spatial-splits")
-      ->check(CLI::IsMember({"depth", "plain"}));
-  cmd.add_flag_function(
-      "--no-unsplit", [&o](std::int64_t) { o.spatial_unsplit = false; },
-      "epo: no SBVH reference unsplitting (a straddling reference always goes to both sides)");
-  cmd.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
-  cmd.add_option("--seed", o.seed, "seed of everything random")->capture_default_str();
+  for (const BuildOption& row : build_options()) {
+    if (alpha && row.key == "alpha")
+      cmd.add_option(row.flag(), *alpha,
+                     "EPO weight of the epo builder's split cost and of the predictor (default: "
+                     "each its own, docs/cli.md)");
+    else
+      add_table_option(cmd, o, row);
+  }
+}
+
+void add_build_options(CLI::App& cmd, BuildOptions& o,
+                       std::initializer_list<std::string_view> keys) {
+  for (std::string_view key : keys) add_table_option(cmd, o, *find_build_option(key));
 }
 
 CLI::Option* add_builder_option(CLI::App& cmd, std::string& name) {
@@ -77,18 +86,12 @@ Scene load(const std::string& spec, const LoadOptions& o) {
   return s;
 }
 
-std::string describe(const std::string& builder, const BuildOptions& o) {
-  std::string s = fmt::format("{} max_leaf={} min_leaf={} bins={} c_t={} c_i={}", builder,
-                              o.max_leaf, o.min_leaf, o.bins, o.cost.c_t, o.cost.c_i);
-  if (builder != "epo") return s;
-  s += fmt::format(" alpha={} weight={}", o.alpha, uses_depth_weight(o) ? "depth" : "plain");
-  if (o.spatial_splits)
-    s += fmt::format(" spatial_budget={} spatial_overlap={} max_refs={}{}", o.spatial_budget,
-                     o.spatial_overlap_threshold, o.max_refs,
-                     o.spatial_unsplit ? "" : " no_unsplit");
-  if (o.presplit_budget > 0)
-    s += fmt::format(" presplit={} priority={}", o.presplit_budget,
-                     o.presplit_by_overlap ? "overlap" : "area");
+std::string describe(const std::string& builder, const BuildOptions& options) {
+  const BuildOptions o = resolved(options);
+  std::string s = builder;
+  for (const BuildOption& row : build_options())
+    if (row.used_by(builder) && (!row.matters || row.matters(o)))
+      s += fmt::format(" {}={}", row.key, row.text(o));
   return s;
 }
 

@@ -4,8 +4,10 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "epobvh/builder/options.h"
 #include "epobvh/core/bvh.h"
@@ -14,10 +16,13 @@
 
 namespace epobvh::cli {
 
-// --max-leaf --min-leaf --bins --ct --ci --alpha --threads --seed. Where the command also
-// reports the predictor, --alpha goes to `alpha` instead: it then sets the builder's alpha and the
+// Every option of the table (option_table.h) as its flag. Where the command also reports the
+// predictor, --alpha goes to `alpha` instead: it then sets the builder's alpha and the
 // predictor's when given, and leaves each its own default otherwise (docs/cli.md).
 void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* alpha = nullptr);
+// Only the table's options with these keys, for a command that builds no tree.
+void add_build_options(CLI::App& cmd, BuildOptions& o,
+                       std::initializer_list<std::string_view> keys);
 // --builder NAME, checked against the registry (an unknown name lists the valid ones).
 CLI::Option* add_builder_option(CLI::App& cmd, std::string& name);
 // --keep-degenerate
@@ -36,6 +41,8 @@ struct Tree {
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,
               const BuildOptions& o);
 
+// "sah max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1": the builder and the options that shape its
+// tree, in the table's order (docs/cli.md).
 std::string describe(const std::string& builder, const BuildOptions& o);
 
 // A progress line on stderr: "epobvh: <what> ..." then "done in 1.23 s" when it finishes.

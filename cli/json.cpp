@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "epobvh/builder/option_table.h"
 #include "epobvh/core/error.h"
 
 namespace epobvh::cli {
@@ -25,23 +26,13 @@ nlohmann::json to_json(const Scene& scene, const SceneSummary& s) {
           {"surface_area", s.surface_area}};
 }
 
-nlohmann::json to_json(const BuildOptions& o) {
-  return {{"max_leaf", o.max_leaf},
-          {"min_leaf", o.min_leaf},
-          {"bins", o.bins},
-          {"c_t", o.cost.c_t},
-          {"c_i", o.cost.c_i},
-          {"alpha", o.alpha},
-          {"spatial_splits", o.spatial_splits},
-          {"spatial_budget", o.spatial_budget},
-          {"spatial_overlap", o.spatial_overlap_threshold},
-          {"presplit_budget", o.presplit_budget},
-          {"presplit_priority", o.presplit_by_overlap ? "overlap" : "area"},
-          {"spatial_unsplit", o.spatial_unsplit},
-          {"max_refs", o.max_refs},
-          {"epo_weight", uses_depth_weight(o) ? "depth" : "plain"},
-          {"threads", o.threads},
-          {"seed", o.seed}};
+nlohmann::json to_json(const BuildOptions& options) {
+  const BuildOptions o = resolved(options);
+  nlohmann::json j = nlohmann::json::object();
+  for (const BuildOption& row : build_options())
+    j[std::string(row.key)] =
+        std::visit([](const auto& v) { return nlohmann::json(v); }, row.get(o));
+  return j;
 }
 
 nlohmann::json to_json(const TreeStats& st) {

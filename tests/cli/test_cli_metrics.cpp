@@ -68,7 +68,7 @@ TEST(CliMetrics, JsonHasTheDocumentedKeys) {
   EXPECT_TRUE(j["scene"]["bounds"].contains("lo") && j["scene"]["bounds"].contains("hi"));
   for (const char* k : {"description", "builder", "bvh_file", "options", "build_seconds"})
     EXPECT_TRUE(j["tree"].contains(k)) << "tree." << k;
-  for (const char* k : {"max_leaf", "min_leaf", "bins", "c_t", "c_i", "alpha", "threads", "seed"})
+  for (const char* k : {"max_leaf", "min_leaf", "bins", "ct", "ci", "alpha", "threads", "seed"})
     EXPECT_TRUE(j["tree"]["options"].contains(k)) << "tree.options." << k;
   for (const char* k :
        {"sah", "nodes", "inner", "leaves", "refs", "max_depth", "mean_leaf_depth", "leaf_sizes"})

@@ -1,0 +1,120 @@
+// The build options on the command line are the option table's: every flag is in the help with
+// its default, sets its option (as the JSON reports it), and a malformed value is a usage error.
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <variant>
+
+#include "cli_run.h"
+#include "epobvh/builder/option_table.h"
+
+namespace epobvh::test {
+namespace {
+
+nlohmann::json json_of(const OptionValue& v) {
+  return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
+}
+
+TEST(CliOptions, BuildHelpListsEveryFlagWithItsDefault) {
+  TempDir dir;
+  const CliResult r = run_cli(dir, {"build", "--help"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const BuildOptions d;
+  for (const BuildOption& row : build_options()) {
+    // "--max-leaf INT=4", "--epo-weight auto|depth|plain=auto"; a flag has no value.
+    const std::string want =
+        row.kind == OptionKind::flag
+            ? row.flag() + " "
+            : fmt::format("{} {}={}", row.flag(), row.value_name(), row.text(d));
+    EXPECT_NE(r.out.find(want), std::string::npos) << want << " not in:\n" << r.out;
+  }
+}
+
+// A valid value other than the default, as text: the next choice, a flag given, a number
+// between the default and the top of the range.
+std::string other_value(const BuildOption& row) {
+  const BuildOptions d;
+  if (row.kind == OptionKind::flag) return "true";
+  if (row.kind == OptionKind::choice) {
+    for (std::string_view c : row.choices)
+      if (c != row.text(d)) return std::string(c);
+  }
+  const double x = to_number(row.get(d));
+  const double top = std::isfinite(row.range.max) ? row.range.max : 2 * x + 2;
+  if (row.kind == OptionKind::integer) return fmt::format("{}", std::int64_t(x) + 1);
+  return fmt::format("{}", (x + top) / 2);
+}
+
+TEST(CliOptions, EveryFlagSetsItsOption) {
+  TempDir dir;
+  const std::string json = dir.file("m.json");
+  std::vector<std::string> args = {"metrics", kRoom, "--builder", "epo", "--json", json};
+  BuildOptions want;
+  for (const BuildOption& row : build_options()) {
+    const std::string v = other_value(row);
+    row.set_text(want, v);
+    if (row.kind == OptionKind::flag)
+      args.push_back(row.flag());
+    else
+      args.insert(args.end(), {row.flag(), v});
+  }
+  ASSERT_NE(want.seed, BuildOptions{}.seed);
+  const CliResult r = run_cli(dir, args);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const nlohmann::json got = read_json(json)["tree"]["options"];
+  EXPECT_EQ(got.size(), build_options().size());
+  for (const BuildOption& row : build_options())
+    EXPECT_EQ(got[std::string(row.key)], json_of(row.get(want))) << row.flag();
+}
+
+TEST(CliOptions, DefaultsAreTheTablesAndTheDescriptionListsWhatTheBuilderUses) {
+  TempDir dir;
+  const std::string json = dir.file("m.json");
+  const CliResult r = run_cli(dir, {"metrics", kRoom, "--builder", "median", "--json", json});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const nlohmann::json tree = read_json(json)["tree"];
+  const BuildOptions d = resolved(BuildOptions{});
+  for (const BuildOption& row : build_options())
+    EXPECT_EQ(tree["options"][std::string(row.key)], json_of(row.get(d))) << row.flag();
+  // median reads no bins and no costs.
+  EXPECT_EQ(tree["description"], "median max_leaf=4 min_leaf=1");
+}
+
+TEST(CliOptions, SpatialOptionsAreDescribedWithSpatialSplitsOnly) {
+  TempDir dir;
+  const std::string bvh = dir.file("t.bvh");
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "epo", "--spatial-splits", "--max-refs", "2",
+                          "-o", bvh})
+                .status,
+            0);
+  const CliResult info = run_cli(dir, {"info", bvh});
+  EXPECT_NE(info.out.find("epo max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1 alpha=0.25 "
+                          "spatial_splits=true spatial_budget=1 spatial_overlap=1e-05 max_refs=2 "
+                          "no_unsplit=false presplit_budget=0 epo_weight=plain\n"),
+            std::string::npos)
+      << info.out;
+}
+
+TEST(CliOptions, AValueOfAnotherKindIsAUsageErrorNamingTheFlag) {
+  TempDir dir;
+  const std::string out = dir.file("x.bvh");
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--bins", "8.5"},
+                                              {"--epo-weight", "heavy"},
+                                              {"--alpha", "x"},
+                                              {"--seed", "18446744073709551616"}}) {
+    std::vector<std::string> args = {"build", kRoom, "--builder", "epo", "-o", out};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const CliResult r = run_cli(dir, args);
+    EXPECT_GE(r.status, 105) << describe(r);
+    EXPECT_LE(r.status, 115) << describe(r);
+    EXPECT_NE(r.err.find("option " + bad[0] + " = " + bad[1]), std::string::npos) << r.err;
+  }
+  // In range for its kind but not for the option: bad input, from check().
+  const CliResult r = run_cli(dir, {"build", kRoom, "--builder", "sah", "--seed", "-1", "-o", out});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("option --seed = -1: must be >= 0"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace epobvh::test

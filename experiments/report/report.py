@@ -348,8 +348,8 @@ def main():
                           for r in run.get("rays", []))
     md.append(
         f"{len(scenes(results))} scenes x {n_trees} trees x {len(ray_types(results))} ray types "
-        f"= {len(results)} rows. Ray sets: {rays_desc}. Cost constants c_t = {run.get('c_t')}, "
-        f"c_i = {run.get('c_i')}. The last run computed {run.get('computed')} of "
+        f"= {len(results)} rows. Ray sets: {rays_desc}. Cost constants c_t = {run.get('ct')}, "
+        f"c_i = {run.get('ci')}. The last run computed {run.get('computed')} of "
         f"{run.get('cells')} cells in {run.get('seconds', 0):.0f} s with "
         f"{run.get('threads') or run.get('hardware_threads')} threads "
         f"({run.get('hardware_threads')} hardware threads).\n")

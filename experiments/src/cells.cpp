@@ -35,7 +35,7 @@ std::string cell_key(const ExperimentConfig& config, const SceneEntry& scene,
   const std::string heatmap =
       rendered(config, tree) ? fmt::format("{}x{}", config.heatmap.width, config.heatmap.height)
                              : "none";
-  return fmt::format("format={}|scene:{}|tree:{};label={}|rays:{}|cost:c_t={};c_i={}|heatmap:{}",
+  return fmt::format("format={}|scene:{}|tree:{};label={}|rays:{}|cost:ct={};ci={}|heatmap:{}",
                      cell_format_version, scene_identity(scene), tree.canonical(), tree.label, rays,
                      config.cost.c_t, config.cost.c_i, heatmap);
 }

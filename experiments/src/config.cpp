@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <set>
 #include <sstream>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/option_table.h"
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/measure.h"
 #include "epobvh/metrics/camera.h"
@@ -19,42 +19,12 @@ namespace epobvh {
 
 namespace {
 
-// A grid parameter: its key, what values it takes, and where it goes in BuildOptions. Adding a
-// builder option to the grids is one line here (and one in TreeSpec::canonical()).
-enum class Kind { integer, number, boolean };
-
-struct Param {
-  std::string_view key;
-  std::string_view flag;  // the CLI flag, which check() names in its messages
-  Kind kind;
-  std::function<void(BuildOptions&, double)> set;  // booleans arrive as 0 or 1
-};
-
-const std::vector<Param>& params() {
-  static const std::vector<Param> p = {
-      {"max_leaf", "--max-leaf", Kind::integer,
-       [](BuildOptions& o, double v) { o.max_leaf = int(v); }},
-      {"min_leaf", "--min-leaf", Kind::integer,
-       [](BuildOptions& o, double v) { o.min_leaf = int(v); }},
-      {"bins", "--bins", Kind::integer, [](BuildOptions& o, double v) { o.bins = int(v); }},
-      {"alpha", "--alpha", Kind::number, [](BuildOptions& o, double v) { o.alpha = v; }},
-      {"spatial_splits", "--spatial-splits", Kind::boolean,
-       [](BuildOptions& o, double v) { o.spatial_splits = v != 0; }},
-      {"spatial_budget", "--spatial-budget", Kind::number,
-       [](BuildOptions& o, double v) { o.spatial_budget = v; }},
-      {"spatial_overlap", "--spatial-overlap", Kind::number,
-       [](BuildOptions& o, double v) { o.spatial_overlap_threshold = v; }},
-      {"presplit_budget", "--presplit", Kind::number,
-       [](BuildOptions& o, double v) { o.presplit_budget = v; }},
-      {"max_refs", "--max-refs", Kind::number, [](BuildOptions& o, double v) { o.max_refs = v; }},
-      {"spatial_unsplit", "--no-unsplit", Kind::boolean,
-       [](BuildOptions& o, double v) { o.spatial_unsplit = v != 0; }},
-      {"epo_depth_weight", "--epo-weight", Kind::boolean,
-       [](BuildOptions& o, double v) { o.epo_depth_weight = v != 0; }},
-      {"seed", "--seed", Kind::integer,
-       [](BuildOptions& o, double v) { o.seed = std::uint64_t(v); }},
-  };
-  return p;
+// The table's options that a TOML table of the config sets: [[builder]] grids or [costs].
+std::vector<const BuildOption*> options_of(ConfigTable table) {
+  std::vector<const BuildOption*> v;
+  for (const BuildOption& row : build_options())
+    if (row.config == table) v.push_back(&row);
+  return v;
 }
 
 // Reads one table of the config and turns every problem into "FILE:LINE: key 'K': ...".
@@ -88,15 +58,26 @@ class Reader {
     fail(n, key, integer ? "must be an integer" : "must be a number");
   }
 
-  double value(const toml::node* n, std::string_view key, Kind kind) const {
-    if (kind == Kind::number) return number(n, key, false);
-    if (kind == Kind::integer) {
-      const double v = number(n, key, true);
-      if (v < 0) fail(n, key, "must be >= 0");
-      return v;
+  // A TOML value of the option's kind, checked to fit its field (a seed is never negative).
+  OptionValue value(const toml::node* n, const BuildOption& row) const {
+    OptionValue v;
+    if (row.kind == OptionKind::integer && n->is_integer())
+      v = std::int64_t(n->as_integer()->get());
+    else if (row.kind == OptionKind::number && (n->is_integer() || n->is_floating_point()))
+      v = number(n, row.key, false);
+    else if (row.kind == OptionKind::flag && n->is_boolean())
+      v = n->as_boolean()->get();
+    else if (row.kind == OptionKind::choice && n->is_string())
+      v = std::string(n->as_string()->get());
+    else
+      fail(n, row.key, row.kind_requirement());
+    try {
+      BuildOptions scratch;
+      row.set(scratch, v);
+    } catch (const InputError& e) {
+      fail(n, row.key, e.what());
     }
-    if (!n->is_boolean()) fail(n, key, "must be true or false");
-    return n->as_boolean()->get() ? 1 : 0;
+    return v;
   }
 
   double number(std::string_view key, double fallback, bool integer) const {
@@ -112,13 +93,26 @@ class Reader {
   }
 
   // A scalar or an array of scalars: the values of one grid axis.
-  std::vector<double> axis(std::string_view key, Kind kind) const {
-    const toml::node* n = get(key);
-    if (!n->is_array()) return {value(n, key, kind)};
-    std::vector<double> v;
-    for (const toml::node& e : *n->as_array()) v.push_back(value(&e, key, kind));
-    if (v.empty()) fail(n, key, "an empty list gives no trees");
+  std::vector<OptionValue> axis(const BuildOption& row) const {
+    const toml::node* n = get(row.key);
+    if (!n->is_array()) return {value(n, row)};
+    std::vector<OptionValue> v;
+    for (const toml::node& e : *n->as_array()) v.push_back(value(&e, row));
+    if (v.empty()) fail(n, row.key, "an empty list gives no trees");
     return v;
+  }
+
+  // check(), with its message (which names the CLI flag) pointed at the key that set the option.
+  void check_at_key(const BuildOptions& o, std::string_view what) const {
+    try {
+      check(o);
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      std::string_view key = "name";
+      for (const BuildOption& row : build_options())
+        if (msg.find(row.flag() + " ") != std::string::npos && get(row.key)) key = row.key;
+      fail(get(key), key, what.empty() ? msg : fmt::format("{}: {}", what, msg));
+    }
   }
 
   void only(const std::set<std::string_view>& allowed) const {
@@ -227,7 +221,7 @@ void read_builder(const std::string& file, const toml::table& t, std::size_t i,
                   const CostConstants& cost, std::vector<TreeSpec>& trees) {
   Reader r(file, t, where("builder", i));
   std::set<std::string_view> allowed = {"name"};
-  for (const Param& p : params()) allowed.insert(p.key);
+  for (const BuildOption* row : options_of(ConfigTable::builder)) allowed.insert(row->key);
   r.only(allowed);
   const std::string name = r.string("name", "", true);
   bool known = false;
@@ -244,35 +238,35 @@ void read_builder(const std::string& file, const toml::table& t, std::size_t i,
   grid[0].builder = name;
   grid[0].options.cost = cost;
   grid[0].label = name;
-  for (const Param& p : params()) {
-    if (!r.get(p.key)) continue;
+  for (const BuildOption* row : options_of(ConfigTable::builder)) {
+    if (!r.get(row->key)) continue;
     std::vector<TreeSpec> next;
     for (const TreeSpec& base : grid) {
-      for (double v : r.axis(p.key, p.kind)) {
+      for (const OptionValue& v : r.axis(*row)) {
         TreeSpec s = base;
-        p.set(s.options, v);
-        if (p.kind == Kind::boolean)
-          s.label += fmt::format(" {}={}", p.key, v != 0);
-        else
-          s.label += fmt::format(" {}={}", p.key, v);
+        row->set(s.options, v);
+        s.label += fmt::format(" {}={}", row->key, row->text(s.options));
         next.push_back(std::move(s));
       }
     }
     grid = std::move(next);
   }
   for (TreeSpec& s : grid) {
-    try {
-      check(s.options);
-    } catch (const InputError& e) {
-      // check() names the CLI flag (--max-leaf); point at the config key that set it.
-      const std::string msg = e.what();
-      std::string key = "name";
-      for (const Param& p : params())
-        if (msg.find(std::string(p.flag) + " ") != std::string::npos && r.get(p.key)) key = p.key;
-      r.fail(r.get(key), key, fmt::format("tree '{}': {}", s.label, msg));
-    }
+    r.check_at_key(s.options, fmt::format("tree '{}'", s.label));
     trees.push_back(std::move(s));
   }
+}
+
+CostConstants read_costs(const std::string& file, const toml::table& t) {
+  Reader r(file, t, "[costs]");
+  std::set<std::string_view> allowed;
+  for (const BuildOption* row : options_of(ConfigTable::costs)) allowed.insert(row->key);
+  r.only(allowed);
+  BuildOptions o;
+  for (const BuildOption* row : options_of(ConfigTable::costs))
+    if (const toml::node* n = r.get(row->key)) row->set(o, r.value(n, *row));
+  r.check_at_key(o, "");
+  return o.cost;
 }
 
 HeatmapConfig read_heatmap(const std::string& file, const toml::table& t,
@@ -305,23 +299,31 @@ HeatmapConfig read_heatmap(const std::string& file, const toml::table& t,
 }  // namespace
 
 std::string TreeSpec::canonical() const {
-  const BuildOptions& o = options;
-  return fmt::format(
-      "builder={};max_leaf={};min_leaf={};bins={};alpha={};spatial_splits={};spatial_budget={};"
-      "spatial_overlap={};max_refs={};spatial_unsplit={};presplit_budget={};epo_depth_weight={};"
-      "seed={};c_t={};c_i={}",
-      builder, o.max_leaf, o.min_leaf, o.bins, o.alpha, o.spatial_splits, o.spatial_budget,
-      o.spatial_overlap_threshold, o.max_refs, o.spatial_unsplit, o.presplit_budget,
-      uses_depth_weight(o), o.seed, o.cost.c_t, o.cost.c_i);
+  // Resolved: an `auto` and the value it stands for give one tree, and so one cell.
+  const BuildOptions o = resolved(options);
+  std::string s = "builder=" + builder;
+  for (const BuildOption* row : recorded_options())
+    s += fmt::format(";{}={}", row->key, row->text(o));
+  return s;
 }
 
 const std::vector<std::string>& grid_parameters() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k;
-    for (const Param& p : params()) k.emplace_back(p.key);
+    for (const BuildOption* row : options_of(ConfigTable::builder)) k.emplace_back(row->key);
     return k;
   }();
   return keys;
+}
+
+const std::vector<const BuildOption*>& recorded_options() {
+  static const std::vector<const BuildOption*> rows = [] {
+    std::vector<const BuildOption*> v;
+    for (const BuildOption& row : build_options())
+      if (row.config != ConfigTable::none) v.push_back(&row);
+    return v;
+  }();
+  return rows;
 }
 
 ExperimentConfig parse_config_text(std::string_view text, const std::string& file) {
@@ -344,14 +346,7 @@ ExperimentConfig parse_config_text(std::string_view text, const std::string& fil
     c.name = r.string("name", c.name);
     c.description = r.string("description", "");
   }
-  if (const toml::table* t = subtable(top, "costs")) {
-    Reader r(file, *t, "[costs]");
-    r.only({"c_t", "c_i"});
-    c.cost.c_t = r.number("c_t", c.cost.c_t, false);
-    c.cost.c_i = r.number("c_i", c.cost.c_i, false);
-    if (!(c.cost.c_t > 0)) r.fail(r.get("c_t"), "c_t", "must be > 0");
-    if (!(c.cost.c_i > 0)) r.fail(r.get("c_i"), "c_i", "must be > 0");
-  }
+  if (const toml::table* t = subtable(top, "costs")) c.cost = read_costs(file, *t);
 
   std::set<std::string> scene_names;
   const auto scenes = tables(top, "scene", true);

@@ -12,46 +12,32 @@
 namespace epobvh {
 
 const std::vector<std::string>& result_columns() {
-  static const std::vector<std::string> c = {"scene",
-                                             "scene_spec",
-                                             "triangles",
-                                             "builder",
-                                             "tree",
-                                             "max_leaf",
-                                             "min_leaf",
-                                             "bins",
-                                             "alpha",
-                                             "spatial_splits",
-                                             "spatial_budget",
-                                             "spatial_overlap",
-                                             "presplit_budget",
-                                             "spatial_unsplit",
-                                             "max_refs",
-                                             "epo_depth_weight",
-                                             "seed",
-                                             "c_t",
-                                             "c_i",
-                                             "nodes",
-                                             "leaves",
-                                             "refs",
-                                             "max_depth",
-                                             "mean_leaf_depth",
-                                             "sah",
-                                             "epo",
-                                             "rays",
-                                             "ray_count",
-                                             "ray_seed",
-                                             "nodes_per_ray",
-                                             "tris_per_ray",
-                                             "leaves_per_ray",
-                                             "m_mean",
-                                             "m_stddev",
-                                             "lcv",
-                                             "hit_rate",
-                                             "embree_agreement",
-                                             "build_s",
-                                             "epo_s",
-                                             "trace_s"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> v = {"scene", "scene_spec", "triangles", "builder", "tree"};
+    for (const BuildOption* row : recorded_options()) v.emplace_back(row->key);
+    v.insert(v.end(), {"nodes",
+                       "leaves",
+                       "refs",
+                       "max_depth",
+                       "mean_leaf_depth",
+                       "sah",
+                       "epo",
+                       "rays",
+                       "ray_count",
+                       "ray_seed",
+                       "nodes_per_ray",
+                       "tris_per_ray",
+                       "leaves_per_ray",
+                       "m_mean",
+                       "m_stddev",
+                       "lcv",
+                       "hit_rate",
+                       "embree_agreement",
+                       "build_s",
+                       "epo_s",
+                       "trace_s"});
+    return v;
+  }();
   return c;
 }
 
@@ -63,7 +49,7 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
                                    const TreeSpec& tree, double build_seconds,
                                    const TreeMeasurement& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  const BuildOptions& o = tree.options;
+  const BuildOptions o = resolved(tree.options);
   for (const RaySetMeasurement& r : m.rays) {
     nlohmann::ordered_json row;
     row["scene"] = scene.name;
@@ -71,20 +57,9 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["triangles"] = loaded.triangles.size();
     row["builder"] = tree.builder;
     row["tree"] = tree.label;
-    row["max_leaf"] = o.max_leaf;
-    row["min_leaf"] = o.min_leaf;
-    row["bins"] = o.bins;
-    row["alpha"] = o.alpha;
-    row["spatial_splits"] = o.spatial_splits;
-    row["spatial_budget"] = o.spatial_budget;
-    row["spatial_overlap"] = o.spatial_overlap_threshold;
-    row["presplit_budget"] = o.presplit_budget;
-    row["spatial_unsplit"] = o.spatial_unsplit;
-    row["max_refs"] = o.max_refs;
-    row["epo_depth_weight"] = uses_depth_weight(o);
-    row["seed"] = o.seed;
-    row["c_t"] = o.cost.c_t;
-    row["c_i"] = o.cost.c_i;
+    for (const BuildOption* option : recorded_options())
+      row[std::string(option->key)] =
+          std::visit([](const auto& v) { return nlohmann::ordered_json(v); }, option->get(o));
     row["nodes"] = m.stats.nodes;
     row["leaves"] = m.stats.leaves;
     row["refs"] = m.stats.refs;

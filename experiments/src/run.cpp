@@ -82,8 +82,8 @@ void write_run_info(const ExperimentConfig& config, const std::string& out_dir,
   info["name"] = config.name;
   info["description"] = config.description;
   info["config"] = config.file;
-  info["c_t"] = config.cost.c_t;
-  info["c_i"] = config.cost.c_i;
+  info["ct"] = config.cost.c_t;
+  info["ci"] = config.cost.c_i;
   info["scenes"] = nlohmann::ordered_json::array();
   for (const SceneEntry& s : config.scenes)
     info["scenes"].push_back({{"name", s.name}, {"spec", s.spec}});

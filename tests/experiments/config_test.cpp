@@ -3,11 +3,15 @@
 
 #include "epobvh/experiments/config.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
+#include "epobvh/builder/option_table.h"
 #include "epobvh/core/error.h"
 
 namespace epobvh {
@@ -19,8 +23,8 @@ name = "tiny"
 description = "two scenes"
 
 [costs]
-c_t = 2.0
-c_i = 0.5
+ct = 2.0
+ci = 0.5
 
 [[scene]]
 spec = "builtin:room?tris=500&seed=3"
@@ -160,6 +164,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative seed", scene + rays + sah + "seed = [1, -2]\n", 8, "seed"},
         BadCase{"number for a flag", scene + rays + sah + "spatial_splits = 1\n", 8,
                 "spatial_splits"},
+        BadCase{"unknown choice", scene + rays + sah + "epo_weight = \"heavy\"\n", 8, "epo_weight"},
+        BadCase{"number for a choice", scene + rays + sah + "presplit_priority = 1\n", 8,
+                "presplit_priority"},
+        BadCase{"an old spelling", scene + rays + sah + "epo_depth_weight = true\n", 8,
+                "epo_depth_weight"},
+        BadCase{"threads in a grid", scene + rays + sah + "threads = 2\n", 8, "threads"},
+        BadCase{"costs in a grid", scene + rays + sah + "ct = 2.0\n", 8, "ct"},
         BadCase{"empty grid axis", scene + rays + sah + "bins = []\n", 8, "bins"},
         BadCase{"unknown ray type", scene + "[[rays]]\ntype = \"laser\"\ncount = 5\n" + sah, 4,
                 "type"},
@@ -174,9 +185,70 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad camera",
                 "[[scene]]\nspec = \"builtin:room\"\ncamera = \"eye=1,2\"\n" + rays + sah, 3,
                 "camera"},
-        BadCase{"negative cost", "[costs]\nc_t = -1\n" + scene + rays + sah, 2, "c_t"},
+        BadCase{"negative cost", "[costs]\nct = -1\n" + scene + rays + sah, 2, "ct"},
         BadCase{"heat map of an unknown tree",
                 scene + rays + sah + "[heatmap]\ntrees = [\"sweep\"]\n", 9, "trees"}));
+
+// A valid value other than the default, as text() writes it: the next choice, true, a number
+// between the default and the top of the range.
+std::string other_value(const BuildOption& row) {
+  const BuildOptions d;
+  if (row.kind == OptionKind::flag) return "true";
+  if (row.kind == OptionKind::choice) {
+    for (std::string_view c : row.choices)
+      if (c != row.text(d)) return std::string(c);
+  }
+  const double x = to_number(row.get(d));
+  if (row.kind == OptionKind::integer) return fmt::format("{}", std::int64_t(x) + 1);
+  const double top = std::isfinite(row.range.max) ? row.range.max : 2 * x + 2;
+  return fmt::format("{}", (x + top) / 2);
+}
+
+// Generated from the option table, so a grid key the reader forgets fails here.
+TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
+  std::string text = scene + rays + "[[builder]]\nname = \"epo\"\n";
+  std::string label = "epo";
+  for (const std::string& key : grid_parameters()) {
+    const BuildOption& row = *find_build_option(key);
+    const std::string v = other_value(row);
+    const std::string quote = row.kind == OptionKind::choice ? "\"" : "";
+    text += fmt::format("{} = {}{}{}\n", key, quote, v, quote);
+    label += fmt::format(" {}={}", key, v);
+  }
+  const ExperimentConfig c = parse_config_text(text, "grid.toml");
+  ASSERT_EQ(c.trees.size(), 1u);
+  const BuildOptions d;
+  for (const std::string& key : grid_parameters()) {
+    const BuildOption& row = *find_build_option(key);
+    EXPECT_EQ(row.text(c.trees[0].options), other_value(row)) << key;
+    EXPECT_NE(row.text(c.trees[0].options), row.text(d)) << key;
+  }
+  EXPECT_EQ(c.trees[0].label, label);
+}
+
+TEST(ExperimentConfig, GridAndCostKeysAreTheOptionTables) {
+  std::vector<std::string> want;
+  for (const BuildOption& row : build_options())
+    if (row.config == ConfigTable::builder) want.emplace_back(row.key);
+  EXPECT_EQ(grid_parameters(), want);
+  for (const char* key : {"max_leaf", "no_unsplit", "presplit_budget", "presplit_priority",
+                          "epo_weight", "spatial_overlap", "seed"})
+    EXPECT_NE(std::find(want.begin(), want.end(), key), want.end()) << key;
+  for (const char* key : {"ct", "ci", "threads", "c_t", "epo_depth_weight", "spatial_unsplit"})
+    EXPECT_EQ(std::find(want.begin(), want.end(), key), want.end()) << key;
+}
+
+// An explicit weight equal to what `auto` resolves to is the same tree: kept once.
+TEST(ExperimentConfig, AutoAndItsResolvedWeightAreOneTree) {
+  const ExperimentConfig c = parse_config_text(
+      scene + rays + "[[builder]]\nname = \"epo\"\nepo_weight = [\"auto\", \"depth\", \"plain\"]\n",
+      "w.toml");
+  ASSERT_EQ(c.trees.size(), 2u);
+  EXPECT_EQ(c.trees[0].label, "epo epo_weight=auto");
+  EXPECT_EQ(c.trees[1].label, "epo epo_weight=plain");
+  EXPECT_NE(c.trees[0].canonical().find(";epo_weight=depth;"), std::string::npos)
+      << c.trees[0].canonical();
+}
 
 // The shipped configs parse, and give the fit populations of at least 24 trees per scene.
 TEST(ExperimentConfig, ShippedConfigsParse) {

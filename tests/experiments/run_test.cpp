@@ -30,8 +30,8 @@ namespace {
 
 const char* tiny = R"(
 [costs]
-c_t = 1.5
-c_i = 1.0
+ct = 1.5
+ci = 1.0
 
 [[scene]]
 spec = "builtin:room?tris=400&seed=2"

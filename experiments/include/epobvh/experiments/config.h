@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "epobvh/builder/option_table.h"
 #include "epobvh/builder/options.h"
 #include "epobvh/core/cost.h"
 #include "epobvh/core/scene_io.h"
@@ -57,9 +58,12 @@ struct ExperimentConfig {
   HeatmapConfig heatmap;
 };
 
-// The parameters a [[builder]] table may vary: every BuildOptions field but the costs (the
-// config's [costs]) and the thread count (a run option).
+// The parameters a [[builder]] table may vary: the table's options (option_table.h) but the costs
+// (the config's [costs]) and the thread count (a run option).
 const std::vector<std::string>& grid_parameters();
+// The options that identify a tree, in the table's order: the grid's and the costs. The cells'
+// keys and the results' columns hold them.
+const std::vector<const BuildOption*>& recorded_options();
 
 // Throws InputError "FILE:LINE: key 'K': problem" for a syntax error, an unknown or missing key, a
 // wrong type, an unknown builder or ray type, or an option out of range.

@@ -5,10 +5,10 @@
 //
 //   bench_epo_builder [--threads N] [--rays N] [--config NAME]... [SCENE...]
 //
-// A config is a builder name, or epo:KEY=VALUE,... with keys alpha, spatial (0/1), presplit
-// (budget), priority (overlap/area), budget (spatial budget), overlap (spatial overlap
-// threshold), weight (depth/plain), unsplit (0/1), maxrefs (cap). Default configs: sah, sweep,
-// embree-medium, embree-high and epo at alpha 0.25, 0.5, 0.75. Default scenes: builtin:room.
+// A config is a builder name, or NAME:KEY=VALUE,... with the keys and values of the option table
+// (option_table.h, docs/cli.md), e.g. epo:alpha=0.25,spatial_splits=true,presplit_budget=0.1.
+// Default configs: sah, sweep, embree-medium, embree-high and epo at alpha 0.25, 0.5, 0.75.
+// Default scenes: builtin:room.
 
 #include <fmt/format.h>
 
@@ -22,6 +22,8 @@
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/epo_builder.h"
+#include "epobvh/builder/option_table.h"
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/epo.h"
@@ -59,7 +61,8 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-// "epo:alpha=0.5,spatial=1" -> builder "epo" and its options.
+// "epo:alpha=0.5,spatial_splits=true" -> builder "epo" and its options, with the keys and values
+// of the option table (docs/cli.md).
 std::string configure(const std::string& config, BuildOptions& o) {
   const auto colon = config.find(':');
   if (colon == std::string::npos) return config;
@@ -67,27 +70,14 @@ std::string configure(const std::string& config, BuildOptions& o) {
   std::string kv;
   while (std::getline(ss, kv, ',')) {
     const auto eq = kv.find('=');
-    const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
-    if (k == "alpha")
-      o.alpha = std::stod(v);
-    else if (k == "spatial")
-      o.spatial_splits = v == "1";
-    else if (k == "presplit")
-      o.presplit_budget = std::stod(v);
-    else if (k == "budget")
-      o.spatial_budget = std::stod(v);
-    else if (k == "overlap")
-      o.spatial_overlap_threshold = std::stod(v);
-    else if (k == "priority")
-      o.presplit_by_overlap = v != "area";
-    else if (k == "weight")
-      o.epo_depth_weight = v != "plain";
-    else if (k == "maxrefs")
-      o.max_refs = std::stod(v);
-    else if (k == "unsplit")
-      o.spatial_unsplit = v == "1";
-    else
-      throw std::runtime_error("unknown config key " + k);
+    const std::string k = kv.substr(0, eq);
+    const BuildOption* row = find_build_option(k);
+    if (!row)
+      throw InputError(
+          fmt::format("{}: unknown key '{}'; valid keys: {}", config, k, build_option_keys()));
+    if (eq == std::string::npos)
+      throw InputError(fmt::format("{}: key '{}' has no value (KEY=VALUE)", config, k));
+    row->set_text(o, kv.substr(eq + 1));
   }
   return config.substr(0, colon);
 }
@@ -138,6 +128,17 @@ void bench_scene(const std::string& spec, const Args& a) {
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
+  try {
+    // A typo in the last config should not surface after an hour of the first ones.
+    for (const std::string& config : a.configs) {
+      BuildOptions o;
+      configure(config, o);
+      check(o);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "bench_epo_builder: %s\n", e.what());
+    return 2;
+  }
   std::printf(
       "threads %d, %llu diffuse and %llu primary rays; c_t 1.2, c_i 1, max leaf 4, 32 bins; "
       "zero-area triangles kept\n\n",

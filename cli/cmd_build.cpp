@@ -8,19 +8,16 @@
 namespace epobvh::cli {
 
 void add_build_command(CLI::App& app) {
-  struct Args {
+  struct Args : TreeArgs {
     std::string spec, builder, out;
-    BuildOptions build;
-    LoadOptions load;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("build", "build a tree and write it as a .bvh file");
-  cmd->add_option("SCENE", args->spec, "a scene file or builtin:KIND?tris=N&seed=S")->required();
+  add_scene_argument(*cmd, args->spec);
   add_builder_option(*cmd, args->builder)->required();
   cmd->add_option("-o,--output", args->out, "the .bvh file to write (docs/bvh-format.md)")
       ->required();
-  add_build_options(*cmd, args->build);
-  add_load_options(*cmd, args->load);
+  add_tree_options(*cmd, *args);
   cmd->callback([args] {
     const Scene scene = load(args->spec, args->load);
     const Tree tree = get_tree(scene, args->builder, "", args->build);

@@ -19,11 +19,9 @@ std::vector<std::string> all_builders() {
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
-  struct Args {
+  struct Args : TreeArgs {
     std::vector<std::string> scenes, builders = all_builders();
     std::string json;
-    BuildOptions build;
-    LoadOptions load;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -33,8 +31,7 @@ void add_compare_command(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::IsMember(all_builders()));
   cmd->add_option("--json", args->json, "also write the rows as JSON");
-  add_build_options(*cmd, args->build);
-  add_load_options(*cmd, args->load);
+  add_tree_options(*cmd, *args);
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);
     nlohmann::json rows = nlohmann::json::array();

@@ -34,12 +34,10 @@ void print_report(const Scene& scene, const Tree& tree, const MetricsReport& r,
 }  // namespace
 
 void add_metrics_command(CLI::App& app) {
-  struct Args {
+  struct Args : TreeArgs {
     std::string spec, builder, bvh, json, breakdown;
     std::optional<double> alpha;
     std::size_t worst = 10;
-    BuildOptions build;
-    LoadOptions load;
     RayArgs rays;
   };
   auto args = std::make_shared<Args>();
@@ -47,16 +45,13 @@ void add_metrics_command(CLI::App& app) {
       "metrics",
       "measure a tree: SAH, exact EPO, the predictor, counts and (with --rays) the "
       "measured traversal cost; build it now or read it with --bvh");
-  cmd->add_option("SCENE", args->spec, "a scene file or builtin:KIND?tris=N&seed=S")->required();
-  add_builder_option(*cmd, args->builder);
-  cmd->add_option("--bvh", args->bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
+  add_tree_source(*cmd, args->spec, args->builder, args->bvh);
   cmd->add_option("--json", args->json, "also write the report as JSON (keys: docs/cli.md)");
   cmd->add_option("--epo-breakdown", args->breakdown,
                   "write every node's EPO contribution to this CSV file");
   cmd->add_option("--worst", args->worst, "how many of the worst EPO nodes to list")
       ->capture_default_str();
-  add_build_options(*cmd, args->build, &args->alpha);
-  add_load_options(*cmd, args->load);
+  add_tree_options(*cmd, *args, &args->alpha);
   add_ray_options(*cmd, args->rays);
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);

@@ -12,10 +12,7 @@ void add_scene_command(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("scene", "load a scene and print its summary");
-  cmd->add_option(
-         "SCENE", args->spec,
-         "a scene file (.obj .ply .gltf .glb, optionally .gz) or builtin:KIND?tris=N&seed=S")
-      ->required();
+  add_scene_argument(*cmd, args->spec);
   add_load_options(*cmd, args->load);
   cmd->callback([args] {
     const Scene s = load(args->spec, args->load);

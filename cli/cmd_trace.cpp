@@ -41,18 +41,14 @@ nlohmann::json tree_json(const Traced& t) {
 }  // namespace
 
 void add_trace_command(CLI::App& app) {
-  struct Args {
+  struct Args : TreeArgs {
     std::string spec, builder, bvh, json, heatmap, compare, compare_builder;
-    BuildOptions build;
-    LoadOptions load;
     RayArgs rays;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "trace", "trace ray sets through a tree with the counting kernel, cross-check with Embree");
-  cmd->add_option("SCENE", args->spec, "a scene file or builtin:KIND?tris=N&seed=S")->required();
-  add_builder_option(*cmd, args->builder);
-  cmd->add_option("--bvh", args->bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
+  add_tree_source(*cmd, args->spec, args->builder, args->bvh);
   cmd->add_option("--json", args->json, "also write the report as JSON (keys: docs/cli.md)");
   cmd->add_option("--heatmap", args->heatmap, "write the primary rays' cost per pixel as a PNG");
   cmd->add_option("--compare", args->compare,
@@ -61,8 +57,7 @@ void add_trace_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--compare-builder", args->compare_builder,
                   "a second tree built now by this builder (instead of --compare)");
-  add_build_options(*cmd, args->build);
-  add_load_options(*cmd, args->load);
+  add_tree_options(*cmd, *args);
   add_ray_options(*cmd, args->rays);
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);

@@ -80,6 +80,25 @@ void add_load_options(CLI::App& cmd, LoadOptions& o) {
                "keep zero-area triangles (non-finite ones are always dropped)");
 }
 
+CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec) {
+  return cmd
+      .add_option(
+          "SCENE", spec,
+          "a scene file (.obj .ply .gltf .glb, optionally .gz) or builtin:KIND?tris=N&seed=S")
+      ->required();
+}
+
+void add_tree_source(CLI::App& cmd, std::string& spec, std::string& builder, std::string& bvh) {
+  add_scene_argument(cmd, spec);
+  add_builder_option(cmd, builder);
+  cmd.add_option("--bvh", bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
+}
+
+void add_tree_options(CLI::App& cmd, TreeArgs& a, std::optional<double>* alpha) {
+  add_build_options(cmd, a.build, alpha);
+  add_load_options(cmd, a.load);
+}
+
 Scene load(const std::string& spec, const LoadOptions& o) {
   Scene s = staged("loading " + spec, [&] { return load_scene(spec, o); });
   for (const std::string& w : s.report.warnings) fmt::print(stderr, "epobvh: warning: {}\n", w);

@@ -27,6 +27,20 @@ void add_build_options(CLI::App& cmd, BuildOptions& o,
 CLI::Option* add_builder_option(CLI::App& cmd, std::string& name);
 // --keep-degenerate
 void add_load_options(CLI::App& cmd, LoadOptions& o);
+// SCENE, required: a scene file or a builtin spec.
+CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec);
+// SCENE, and --builder NAME or --bvh FILE: the tree built now or read (get_tree() checks that
+// exactly one is given).
+void add_tree_source(CLI::App& cmd, std::string& spec, std::string& builder, std::string& bvh);
+
+// What every command that builds trees takes: the build options and the scene's load options.
+// A command's arguments derive from it.
+struct TreeArgs {
+  BuildOptions build;
+  LoadOptions load;
+};
+// add_build_options() and add_load_options().
+void add_tree_options(CLI::App& cmd, TreeArgs& a, std::optional<double>* alpha = nullptr);
 
 // Loads a scene, printing its load warnings on stderr.
 Scene load(const std::string& spec, const LoadOptions& o);

@@ -204,6 +204,16 @@ bool within(const OptionRange& r, double v) {
   return (r.above_min ? v > r.min : v >= r.min) && v <= r.max;
 }
 
+// "in [1, 32]", ">= 0", "> 0".
+std::string bounds_text(const OptionRange& r) {
+  const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
+  if (lo && hi)
+    return fmt::format("in {}{}, {}]", r.above_min ? "(" : "[", number_text(r.min),
+                       number_text(r.max));
+  if (lo) return fmt::format("{} {}", r.above_min ? ">" : ">=", number_text(r.min));
+  return hi ? "<= " + number_text(r.max) : "finite";
+}
+
 }  // namespace
 
 std::string to_string(const OptionValue& v) {
@@ -253,10 +263,9 @@ void BuildOption::set(BuildOptions& o, const OptionValue& v) const {
   if (access.set(o, v)) return;
   const bool integral =
       std::holds_alternative<std::int64_t>(v) || std::holds_alternative<std::uint64_t>(v);
-  const bool right_kind = kind == OptionKind::integer ? integral
-                          : kind == OptionKind::number
-                              ? integral || std::holds_alternative<double>(v)
-                              : true;
+  bool right_kind = true;
+  if (kind == OptionKind::integer) right_kind = integral;
+  if (kind == OptionKind::number) right_kind = integral || std::holds_alternative<double>(v);
   // A number of the right kind that the field cannot hold (a negative seed) is out of the range.
   throw error(to_string(v), right_kind ? requirement() : kind_requirement());
 }
@@ -333,19 +342,9 @@ std::string BuildOption::kind_requirement() const {
 std::string BuildOption::requirement() const {
   if (kind == OptionKind::flag) return "must be true or false";
   if (kind == OptionKind::choice) return fmt::format("must be one of {}", fmt::join(choices, ", "));
-  const bool lo = std::isfinite(range.min), hi = std::isfinite(range.max);
-  std::string in;
-  if (lo && hi)
-    in = fmt::format("in {}{}, {}]", range.above_min ? "(" : "[", number_text(range.min),
-                     number_text(range.max));
-  else if (lo)
-    in = fmt::format("{} {}", range.above_min ? ">" : ">=", number_text(range.min));
-  else
-    in = hi ? "<= " + number_text(range.max) : "finite";
+  const std::string in = bounds_text(range);
   if (range.zero_means.empty()) return "must be " + in;
-  const bool zero_inside = within(range, 0);
-
-  if (!zero_inside) return fmt::format("must be 0 ({}) or {}", range.zero_means, in);
+  if (!within(range, 0)) return fmt::format("must be 0 ({}) or {}", range.zero_means, in);
   return fmt::format("must be {} (0: {})", in, range.zero_means);
 }
 

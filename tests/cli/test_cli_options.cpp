@@ -8,6 +8,7 @@
 
 #include "cli_run.h"
 #include "epobvh/builder/option_table.h"
+#include "option_values.h"
 
 namespace epobvh::test {
 namespace {
@@ -29,21 +30,6 @@ TEST(CliOptions, BuildHelpListsEveryFlagWithItsDefault) {
             : fmt::format("{} {}={}", row.flag(), row.value_name(), row.text(d));
     EXPECT_NE(r.out.find(want), std::string::npos) << want << " not in:\n" << r.out;
   }
-}
-
-// A valid value other than the default, as text: the next choice, a flag given, a number
-// between the default and the top of the range.
-std::string other_value(const BuildOption& row) {
-  const BuildOptions d;
-  if (row.kind == OptionKind::flag) return "true";
-  if (row.kind == OptionKind::choice) {
-    for (std::string_view c : row.choices)
-      if (c != row.text(d)) return std::string(c);
-  }
-  const double x = to_number(row.get(d));
-  const double top = std::isfinite(row.range.max) ? row.range.max : 2 * x + 2;
-  if (row.kind == OptionKind::integer) return fmt::format("{}", std::int64_t(x) + 1);
-  return fmt::format("{}", (x + top) / 2);
 }
 
 TEST(CliOptions, EveryFlagSetsItsOption) {

@@ -13,6 +13,7 @@
 
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/error.h"
+#include "option_values.h"
 
 namespace epobvh {
 namespace {
@@ -189,28 +190,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"heat map of an unknown tree",
                 scene + rays + sah + "[heatmap]\ntrees = [\"sweep\"]\n", 9, "trees"}));
 
-// A valid value other than the default, as text() writes it: the next choice, true, a number
-// between the default and the top of the range.
-std::string other_value(const BuildOption& row) {
-  const BuildOptions d;
-  if (row.kind == OptionKind::flag) return "true";
-  if (row.kind == OptionKind::choice) {
-    for (std::string_view c : row.choices)
-      if (c != row.text(d)) return std::string(c);
-  }
-  const double x = to_number(row.get(d));
-  if (row.kind == OptionKind::integer) return fmt::format("{}", std::int64_t(x) + 1);
-  const double top = std::isfinite(row.range.max) ? row.range.max : 2 * x + 2;
-  return fmt::format("{}", (x + top) / 2);
-}
-
-// Generated from the option table, so a grid key the reader forgets fails here.
 TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
   std::string text = scene + rays + "[[builder]]\nname = \"epo\"\n";
   std::string label = "epo";
   for (const std::string& key : grid_parameters()) {
     const BuildOption& row = *find_build_option(key);
-    const std::string v = other_value(row);
+    const std::string v = test::other_value(row);
     const std::string quote = row.kind == OptionKind::choice ? "\"" : "";
     text += fmt::format("{} = {}{}{}\n", key, quote, v, quote);
     label += fmt::format(" {}={}", key, v);
@@ -220,7 +205,7 @@ TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
   const BuildOptions d;
   for (const std::string& key : grid_parameters()) {
     const BuildOption& row = *find_build_option(key);
-    EXPECT_EQ(row.text(c.trees[0].options), other_value(row)) << key;
+    EXPECT_EQ(row.text(c.trees[0].options), test::other_value(row)) << key;
     EXPECT_NE(row.text(c.trees[0].options), row.text(d)) << key;
   }
   EXPECT_EQ(c.trees[0].label, label);

@@ -48,9 +48,10 @@ struct OptionAccess {
 struct BuildOption {
   std::string_view key = {};
   OptionKind kind = OptionKind::number;
-  OptionRange range = {};                       // integer and number
-  std::vector<std::string_view> choices = {};   // choice
-  std::vector<std::string_view> builders = {};  // whose trees it changes: names, or "all"
+  OptionRange range = {};                      // integer and number
+  std::vector<std::string_view> choices = {};  // choice
+  // The builders whose trees it changes: names, or "all"; none for threads and the seed.
+  std::vector<std::string_view> builders = {};
   // Whether the option matters for these options (spatial_budget only with spatial splits); the
   // tree descriptions leave out what does not. nullptr: always.
   bool (*matters)(const BuildOptions&) = nullptr;
@@ -83,7 +84,7 @@ struct BuildOption {
   std::string requirement() const;
   // InputError "option --FLAG = VALUE: WHY", the form of every message about an option.
   InputError error(std::string_view value, std::string_view why) const;
-  // "INT", "X", "overlap|area": the value's name in the CLI's help.
+  // "INT", "FLOAT", "overlap|area": the value's name in the CLI's help.
   std::string value_name() const;
 };
 

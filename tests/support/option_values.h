@@ -1,0 +1,30 @@
+#pragma once
+// Values of the build options for tests that set every option from the table (CLI, configs).
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "epobvh/builder/option_table.h"
+
+namespace epobvh::test {
+
+// A valid value other than the default, as text() writes it: the next choice, true, the default
+// plus one for an integer, a number halfway from the default to the top of the range.
+inline std::string other_value(const BuildOption& row) {
+  const BuildOptions d;
+  if (row.kind == OptionKind::flag) return "true";
+  if (row.kind == OptionKind::choice) {
+    for (std::string_view c : row.choices)
+      if (c != row.text(d)) return std::string(c);
+  }
+  const double x = to_number(row.get(d));
+  if (row.kind == OptionKind::integer) return fmt::format("{}", std::int64_t(x) + 1);
+  const double top = std::isfinite(row.range.max) ? row.range.max : 2 * x + 2;
+  return fmt::format("{}", (x + top) / 2);
+}
+
+}  // namespace epobvh::test

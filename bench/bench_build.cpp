@@ -1,8 +1,12 @@
 // Build time and SAH of our top-down builders against Embree's, through epobvh::build(), on the
 // shared scenes, with the same options and threads, in one run. Prints a Markdown table with
-// ratios to embree-medium (Embree's binned SAH), the baseline of docs/benchmarks.md.
+// time ratios to embree-medium (Embree's binned SAH, the baseline of docs/benchmarks.md), to `sah`
+// and to embree-high, and the SAH ratio to embree-medium.
 //
-//   bench_build [--runs N] [--threads T] [--scenes DIR] [--sanmiguel]
+//   bench_build [--runs N] [--threads T] [--scenes DIR] [--sanmiguel] [--config C]...
+//
+// A config is a builder or BUILDER:KEY=VALUE,... (bench_config.h). Default configs: embree-medium,
+// sah, sweep, sbvh, epo, epo:spatial_splits=true, embree-high.
 //
 // Zero-area triangles are kept, as in the reference figures of ../shared/REFERENCES.md.
 
@@ -15,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_config.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/scene_io.h"
@@ -29,6 +34,7 @@ struct Args {
   std::string scenes =
       std::getenv("EPOBVH_SCENES") ? std::getenv("EPOBVH_SCENES") : "../shared/scenes";
   bool sanmiguel = false;
+  std::vector<std::string> configs;
 };
 
 Args parse(int argc, char** argv) {
@@ -47,9 +53,14 @@ Args parse(int argc, char** argv) {
       a.scenes = value();
     else if (arg == "--sanmiguel")
       a.sanmiguel = true;
+    else if (arg == "--config")
+      a.configs.push_back(value());
     else
       throw epobvh::InputError(fmt::format("unknown option {}", arg));
   }
+  if (a.configs.empty())
+    a.configs = {"embree-medium",           "sah",        "sweep", "sbvh", "epo",
+                 "epo:spatial_splits=true", "embree-high"};
   return a;
 }
 
@@ -64,10 +75,14 @@ struct Result {
   }
 };
 
-double time_build(const std::vector<epobvh::Triangle>& t, const std::string& builder,
-                  const epobvh::BuildOptions& o) {
+struct Config {
+  std::string name, builder;
+  epobvh::BuildOptions options;
+};
+
+double time_build(const std::vector<epobvh::Triangle>& t, const Config& c) {
   const auto start = std::chrono::steady_clock::now();
-  const epobvh::Bvh bvh = epobvh::build(t, builder, o);
+  const epobvh::Bvh bvh = epobvh::build(t, c.builder, c.options);
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
 }
@@ -75,16 +90,23 @@ double time_build(const std::vector<epobvh::Triangle>& t, const std::string& bui
 // The runs of the builders are interleaved, so that a change in the machine's load during the
 // benchmark hits every builder alike.
 std::vector<Result> measure(const std::vector<epobvh::Triangle>& t,
-                            const std::vector<std::string>& builders, const epobvh::BuildOptions& o,
-                            int runs) {
-  std::vector<Result> r(builders.size());
+                            const std::vector<Config>& configs, int runs) {
+  std::vector<Result> r(configs.size());
   // One untimed build each first: it pays for the thread pool and the first touch of the pages.
-  for (std::size_t b = 0; b < builders.size(); ++b)
-    r[b].sah = epobvh::sah(epobvh::build(t, builders[b], o), o.cost);
+  for (std::size_t b = 0; b < configs.size(); ++b)
+    r[b].sah = epobvh::sah(epobvh::build(t, configs[b].builder, configs[b].options),
+                           configs[b].options.cost);
   for (int i = 0; i < runs; ++i)
-    for (std::size_t b = 0; b < builders.size(); ++b)
-      r[b].ms.push_back(time_build(t, builders[b], o));
+    for (std::size_t b = 0; b < configs.size(); ++b) r[b].ms.push_back(time_build(t, configs[b]));
   return r;
+}
+
+// The result of the config named `name`, or of the first config.
+const Result& of(const std::vector<Config>& c, const std::vector<Result>& r,
+                 const std::string& name) {
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i].name == name) return r[i];
+  return r[0];
 }
 
 }  // namespace
@@ -93,17 +115,24 @@ int main(int argc, char** argv) try {
   const Args args = parse(argc, argv);
   std::vector<std::string> scenes = {"bunny", "sibenik", "conference", "sponza_dabrovic"};
   if (args.sanmiguel) scenes.push_back("sanmiguel_partial");
-  const std::vector<std::string> builders = {"embree-medium", "sah", "sweep", "embree-high"};
-  epobvh::BuildOptions o;
-  o.threads = args.threads;
+  std::vector<Config> configs;
+  for (const std::string& c : args.configs) {
+    Config cfg{c, "", {}};
+    cfg.options.threads = args.threads;
+    cfg.builder = epobvh::bench::configure(c, cfg.options);
+    epobvh::check(cfg.options);
+    configs.push_back(cfg);
+  }
+  const epobvh::BuildOptions& o = configs[0].options;
   fmt::print(
       "builders with max_leaf {}, min_leaf {}, bins {}, c_t {}, c_i {}, threads {}, "
       "median of {} runs; zero-area triangles kept\n\n",
       o.max_leaf, o.min_leaf, o.bins, o.cost.c_t, o.cost.c_i,
       args.threads == 0 ? std::string("all") : std::to_string(args.threads), args.runs);
   fmt::print(
-      "| scene | triangles | builder | build ms | time / embree-medium | SAH | SAH / "
-      "embree-medium |\n|---|---:|---|---:|---:|---:|---:|\n");
+      "| scene | triangles | builder | build ms | time / {0} | time / sah | time / embree-high | "
+      "SAH | SAH / {0} |\n|---|---:|---|---:|---:|---:|---:|---:|---:|\n",
+      configs[0].name);
   for (const std::string& name : scenes) {
     const std::string path = args.scenes + "/" + name + ".ply.gz";
     if (!std::filesystem::exists(path)) {
@@ -113,11 +142,14 @@ int main(int argc, char** argv) try {
     epobvh::LoadOptions load;
     load.keep_degenerate = true;
     const epobvh::Scene scene = epobvh::load_scene(path, load);
-    const std::vector<Result> r = measure(scene.triangles, builders, o, args.runs);
-    for (std::size_t b = 0; b < builders.size(); ++b) {
-      fmt::print("| {} | {} | {} | {:.1f} | {:.2f} | {:.3f} | {:.4f} |\n", name,
-                 scene.triangles.size(), builders[b], r[b].median_ms(),
-                 r[b].median_ms() / r[0].median_ms(), r[b].sah, r[b].sah / r[0].sah);
+    const std::vector<Result> r = measure(scene.triangles, configs, args.runs);
+    const double sah_ms = of(configs, r, "sah").median_ms();
+    const double high_ms = of(configs, r, "embree-high").median_ms();
+    for (std::size_t b = 0; b < configs.size(); ++b) {
+      const double ms = r[b].median_ms();
+      fmt::print("| {} | {} | {} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.4f} |\n", name,
+                 scene.triangles.size(), configs[b].name, ms, ms / r[0].median_ms(), ms / sah_ms,
+                 ms / high_ms, r[b].sah, r[b].sah / r[0].sah);
     }
     std::fflush(stdout);
   }

@@ -20,9 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "bench_config.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/epo_builder.h"
 #include "epobvh/builder/option_table.h"
+#include "epobvh/builder/sah_builders.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
@@ -61,27 +63,6 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-// "epo:alpha=0.5,spatial_splits=true" -> builder "epo" and its options, with the keys and values
-// of the option table (docs/cli.md).
-std::string configure(const std::string& config, BuildOptions& o) {
-  const auto colon = config.find(':');
-  if (colon == std::string::npos) return config;
-  std::stringstream ss(config.substr(colon + 1));
-  std::string kv;
-  while (std::getline(ss, kv, ',')) {
-    const auto eq = kv.find('=');
-    const std::string k = kv.substr(0, eq);
-    const BuildOption* row = find_build_option(k);
-    if (!row)
-      throw InputError(
-          fmt::format("{}: unknown key '{}'; valid keys: {}", config, k, build_option_keys()));
-    if (eq == std::string::npos)
-      throw InputError(fmt::format("{}: key '{}' has no value (KEY=VALUE)", config, k));
-    row->set_text(o, kv.substr(eq + 1));
-  }
-  return config.substr(0, colon);
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -101,11 +82,15 @@ void bench_scene(const std::string& spec, const Args& a) {
   for (const std::string& config : a.configs) {
     BuildOptions o;
     o.threads = a.threads;
-    const std::string builder = configure(config, o);
+    const std::string builder = bench::configure(config, o);
     EpoBuildStats stats;
+    SpatialBuildStats spatial;
     const auto t0 = std::chrono::steady_clock::now();
-    const Bvh bvh = builder == "epo" ? build_epo(tris, o, stats) : build(tris, builder, o);
+    const Bvh bvh = builder == "epo"    ? build_epo(tris, o, stats)
+                    : builder == "sbvh" ? build_sbvh(tris, o, &spatial)
+                                        : build(tris, builder, o);
     const double build_s = seconds_since(t0);
+    if (builder == "epo") spatial = {stats.builds, stats.spatial_price};
     const EpoResult e = epo(bvh, tris);
     const Traverser tree(bvh, tris);
     double cost[2] = {0, 0};
@@ -116,10 +101,13 @@ void bench_scene(const std::string& spec, const Args& a) {
         builder == "epo" ? fmt::format("{:.3f}", stats.estimated_epo) : std::string("-");
     const std::string ratio =
         high_diffuse > 0 ? fmt::format("{:.3f}", cost[0] / high_diffuse) : std::string("-");
-    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f | %.2f | %.2f | %.2f | %s |\n", name.c_str(),
+    const std::string builds = spatial.builds > 1 ? fmt::format(" ({} builds, price {:.3g})",
+                                                                spatial.builds, spatial.price)
+                                                  : std::string();
+    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f%s | %.2f | %.2f | %.2f | %s |\n", name.c_str(),
                 config.c_str(), sah(bvh, o.cost), e.epo, estimate.c_str(),
-                double(bvh.refs.size()) / double(tris.size()), build_s, cost[0], cost[1],
-                ratio.c_str());
+                double(bvh.refs.size()) / double(tris.size()), builds.c_str(), build_s, cost[0],
+                cost[1], ratio.c_str());
     std::fflush(stdout);
   }
 }
@@ -132,7 +120,7 @@ int main(int argc, char** argv) {
     // A typo in the last config should not surface after an hour of the first ones.
     for (const std::string& config : a.configs) {
       BuildOptions o;
-      configure(config, o);
+      bench::configure(config, o);
       check(o);
     }
   } catch (const InputError& e) {

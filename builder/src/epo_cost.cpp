@@ -152,19 +152,22 @@ namespace {
 // in the child's box (the piece in the parent's box, or the triangle's box).
 struct Candidate {
   std::uint32_t tri;
-  Boxf piece;
+  bool whole;   // `piece` is the whole triangle
+  double area;  // of the piece; 0: not known
+  Boxf piece;   // empty: not known
 };
 
-std::vector<Candidate> foreign_candidates(const EpoState& parent, const NodeInfo& child,
-                                          const NodeInfo& sibling, bool unique) {
+std::vector<Candidate> foreign_candidates(const std::vector<double>& areas, const EpoState& parent,
+                                          const NodeInfo& child, const NodeInfo& sibling,
+                                          bool unique) {
   std::vector<Candidate> cand;
   cand.reserve(parent.foreign.size() + sibling.size());
   for (const ForeignTriangle& f : parent.foreign)
-    if (f.piece.overlaps(child.bounds)) cand.push_back({f.tri, f.piece});
+    if (f.piece.overlaps(child.bounds)) cand.push_back({f.tri, f.whole, f.area, f.piece});
   if (unique) {
     // A reference's box is its triangle's.
     for (const Reference& r : sibling.refs)
-      if (r.bounds.overlaps(child.bounds)) cand.push_back({r.tri, r.bounds});
+      if (r.bounds.overlaps(child.bounds)) cand.push_back({r.tri, true, areas[r.tri], r.bounds});
     return cand;
   }
   // In reference order, as in the unique case, so that a tree without duplicated references is
@@ -178,42 +181,76 @@ std::vector<Candidate> foreign_candidates(const EpoState& parent, const NodeInfo
         std::size_t(std::lower_bound(theirs.begin(), theirs.end(), r.tri) - theirs.begin());
     if (taken[k] || std::binary_search(mine.begin(), mine.end(), r.tri)) continue;
     taken[k] = 1;
-    cand.push_back({r.tri, Boxf{}});
+    cand.push_back({r.tri, false, 0.0, Boxf{}});
   }
   return cand;
 }
 
 }  // namespace
 
-EpoState child_foreign(const std::vector<Triangle>& triangles, const EpoState& parent,
-                       const NodeInfo& child, const NodeInfo& sibling, bool unique, int h) {
+namespace {
+
+// Adds a piece of known area that lies in the child's box to its foreign list, if that needs no
+// clipping: where the piece lies in one slab on every axis, or is a whole triangle. Returns false
+// where the piece must be clipped.
+bool add_contained(const Triangle* triangles, const Candidate& c, int h, const SlabGrid* grid,
+                   ForeignPart& out) {
+  auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
+  int s0[3], single = 0;
+  for (int k = 0; k < 3 && h > 0; ++k) {
+    s0[k] = grid[k].slab(c.piece.lo[k]);
+    single += s0[k] == grid[k].slab(c.piece.hi[k]);
+  }
+  if (h > 0 && single < 3 && !c.whole) return false;
+  out.list.push_back({c.tri, c.whole, c.area, c.piece});
+  if (h == 0) return true;
+  if (single == 3) {
+    for (int k = 0; k < 3; ++k) add(k, s0[k], c.area);
+  } else {
+    triangle_slabs3(triangles[c.tri], c.area, grid, add);
+  }
+  return true;
+}
+
+// Adds the piece of triangle c.tri inside `box` to the foreign list, clipping it, if it has area.
+void add_clipped(const Triangle& t, const Candidate& c, const Boxf& child, int h,
+                 const SlabGrid* grid, ForeignPart& out) {
+  const Boxf tb = t.bounds();
+  if (!tb.overlaps(child) || !may_have_area(tb, child)) return;
+  auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
+  if (child.contains(tb)) {
+    const double a = t.area();
+    if (!(a > 0)) return;
+    out.list.push_back({c.tri, true, a, tb});
+    if (h > 0) triangle_slabs3(t, a, grid, add);
+    return;
+  }
+  const Polygon p = clip(t, Boxd(child));
+  const double a = p.area();
+  if (!(a > 0)) return;
+  out.list.push_back({c.tri, false, a, round_outward(p.bounds())});
+  if (h > 0) polygon_slabs3(p, grid, add);
+}
+
+}  // namespace
+
+EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector<double>& areas,
+                       const EpoState& parent, const NodeInfo& child, const NodeInfo& sibling,
+                       bool unique, int h) {
   // Candidates: the parent's foreign triangles, then the sibling's outside Q(child) (for object
   // splits the sides share no triangle; spatial splits put straddling triangles on both).
-  const std::vector<Candidate> cand = foreign_candidates(parent, child, sibling, unique);
+  const std::vector<Candidate> cand = foreign_candidates(areas, parent, child, sibling, unique);
   EpoState s;
   s.h = h;
   SlabGrid grid[3];
   if (h > 0) grids(child.bounds, h, grid);
-  const Boxd box(child.bounds);
   auto scan = [&](std::size_t b, std::size_t e) {
     ForeignPart out;
     for (std::size_t i = b; i < e; ++i) {
-      const Triangle& t = triangles[cand[i].tri];
-      const Boxf tb = cand[i].piece.empty() ? t.bounds() : cand[i].piece;
-      if (!tb.overlaps(child.bounds) || !may_have_area(t.bounds(), child.bounds)) continue;
-      auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
-      if (child.bounds.contains(t.bounds())) {
-        const double a = t.area();
-        if (!(a > 0)) continue;
-        out.list.push_back({cand[i].tri, a, t.bounds()});
-        if (h > 0) triangle_slabs3(t, a, grid, add);
-      } else {
-        const Polygon p = clip(t, box);
-        const double a = p.area();
-        if (!(a > 0)) continue;
-        out.list.push_back({cand[i].tri, a, round_outward(p.bounds())});
-        if (h > 0) polygon_slabs3(p, grid, add);
-      }
+      const Candidate& c = cand[i];
+      const bool inside = !c.piece.empty() && c.area > 0 && child.bounds.contains(c.piece);
+      if (!inside || !add_contained(triangles.data(), c, h, grid, out))
+        add_clipped(triangles[c.tri], c, child.bounds, h, grid, out);
     }
     return out;
   };
@@ -237,8 +274,10 @@ std::pair<EpoState, EpoState> EpoCost::child_states(
     const NodeInfo&, const State& s, const Children& c,
     const std::optional<std::pair<Note, Note>>& notes) const {
   std::pair<EpoState, EpoState> r;
-  r.first = child_foreign(*triangles, s, c.left, c.right, unique_refs, slabs_for(c.left.size()));
-  r.second = child_foreign(*triangles, s, c.right, c.left, unique_refs, slabs_for(c.right.size()));
+  r.first =
+      child_foreign(*triangles, *areas, s, c.left, c.right, unique_refs, slabs_for(c.left.size()));
+  r.second =
+      child_foreign(*triangles, *areas, s, c.right, c.left, unique_refs, slabs_for(c.right.size()));
   r.first.estimate = notes ? notes->first : r.first.foreign_area;
   r.second.estimate = notes ? notes->second : r.second.foreign_area;
   return r;

@@ -40,8 +40,11 @@ struct Slabs3 {
 
 struct ForeignTriangle {
   std::uint32_t tri = 0;
-  double area = 0;  // Area(tri ∩ B_n)
-  Boxf piece;       // the bounds of tri ∩ B_n: a child's box that misses it needs no clipping
+  bool whole = false;  // tri lies in B_n
+  double area = 0;     // Area(tri ∩ B_n)
+  // The bounds of tri ∩ B_n: a child's box that misses it needs no clipping, and one that contains
+  // it holds the same piece, of the same area.
+  Boxf piece;
 };
 
 struct EpoState {
@@ -140,9 +143,11 @@ static_assert(SplitCost<EpoCost>);
 // The foreign list of `child` (sibling of `sibling`) under a parent with foreign list `parent`:
 // the parent's foreign triangles and the sibling's triangles outside Q(child), each kept when its
 // piece in the child's box has positive area, with that piece's histograms on a grid of h slabs
-// of the child's box. `unique`: every triangle has one reference, so the sides share none.
+// of the child's box. `areas`: the triangles'. `unique`: every triangle has one reference, so the
+// sides share none.
 // Deterministic, in parallel for long lists.
-EpoState child_foreign(const std::vector<Triangle>& triangles, const EpoState& parent,
-                       const NodeInfo& child, const NodeInfo& sibling, bool unique, int h);
+EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector<double>& areas,
+                       const EpoState& parent, const NodeInfo& child, const NodeInfo& sibling,
+                       bool unique, int h);
 
 }  // namespace epobvh

@@ -3,8 +3,8 @@
 
     bench/estimate_vs_exact.py TABLE.md...
 
-Reads every row with an estimate (builder `epo:` with alpha > 0), groups them by mode (object
-splits, spatial splits, pre-splits, both) and prints per mode the number of trees, Pearson's r of
+Reads every row with an estimate (builder `epo` or `epo:` with alpha > 0), groups them by mode
+(object splits, spatial splits, pre-splits, both; the option table's keys, docs/cli.md) and prints per mode the number of trees, Pearson's r of
 (estimate, exact) and the range of estimate / exact, as docs/builder.md shows them.
 """
 import math
@@ -15,15 +15,16 @@ def rows(path):
     with open(path) as f:
         for line in f:
             cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            if len(cells) < 5 or not cells[1].startswith("epo:") or cells[4] in ("-", "0.000"):
+            is_epo = cells[1] == "epo" or cells[1].startswith("epo:") if len(cells) > 1 else False
+            if len(cells) < 5 or not is_epo or cells[4] in ("-", "0.000"):
                 continue
             yield cells[0], cells[1], float(cells[3]), float(cells[4])
 
 
 def mode(config):
-    keys = dict(kv.split("=") for kv in config[len("epo:"):].split(","))
-    spatial = keys.get("spatial") == "1"
-    presplit = float(keys.get("presplit", 0)) > 0
+    keys = dict(kv.split("=") for kv in config[len("epo:"):].split(",") if "=" in kv)
+    spatial = keys.get("spatial_splits") == "true"
+    presplit = float(keys.get("presplit_budget", 0)) > 0
     return {(False, False): "object splits", (True, False): "spatial splits",
             (False, True): "pre-splits", (True, True): "spatial + pre-splits"}[(spatial, presplit)]
 

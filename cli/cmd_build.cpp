@@ -11,8 +11,7 @@ void add_build_command(CLI::App& app) {
   struct Args : TreeArgs {
     std::string spec, builder, out;
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("build", "build a tree and write it as a .bvh file");
+  auto [cmd, args] = add_command<Args>(app, "build", "build a tree and write it as a .bvh file");
   add_scene_argument(*cmd, args->spec);
   add_builder_option(*cmd, args->builder)->required();
   cmd->add_option("-o,--output", args->out, "the .bvh file to write (docs/bvh-format.md)")

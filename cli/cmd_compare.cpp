@@ -23,9 +23,9 @@ void add_compare_command(CLI::App& app) {
     std::vector<std::string> scenes, builders = all_builders();
     std::string json;
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "compare", "build every builder's tree on every scene and print a table of their metrics");
+  auto [cmd, args] = add_command<Args>(
+      app, "compare",
+      "build every builder's tree on every scene and print a table of their metrics");
   cmd->add_option("SCENES", args->scenes, "scene files or builtin:KIND?tris=N&seed=S")->required();
   cmd->add_option("--builders", args->builders, "builders to compare (default: all)")
       ->delimiter(',')

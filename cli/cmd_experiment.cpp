@@ -14,14 +14,11 @@ void add_run(CLI::App& parent) {
     std::string config, out;
     BuildOptions options;  // only --threads: the trees' options are the config's
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = parent.add_subcommand(
-      "run",
+  auto [cmd, args] = add_command<Args>(
+      parent, "run",
       "run every cell (scene x tree x ray set) of a TOML config; finished cells are kept "
       "and skipped by a re-run (docs/experiments.md)");
-  cmd->add_option("CONFIG", args->config, "the experiment's TOML file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  add_input_file(*cmd, "CONFIG", args->config, "the experiment's TOML file");
   cmd->add_option("--out", args->out, "results folder (default: out/<config name>)");
   add_build_options(*cmd, args->options, {"threads"});
   cmd->callback([args] {

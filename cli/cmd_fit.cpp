@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "commands.h"
+#include "common.h"
 #include "epobvh/core/error.h"
 #include "epobvh/fit/fit.h"
 #include "epobvh/fit/fit_csv.h"
@@ -73,14 +74,11 @@ void add_fit_command(CLI::App& app) {
     double loss_scale = 0;
     bool no_intercept = false;
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "fit",
+  auto [cmd, args] = add_command<Args>(
+      app, "fit",
       "fit m = k ((1 - alpha) SAH + alpha EPO) (and with an intercept) with Ceres, per "
       "scene and ray type, from experiment results (docs/fit.md)");
-  cmd->add_option("RESULTS", args->csv, "a results.csv of `epobvh experiment run`")
-      ->required()
-      ->check(CLI::ExistingFile);
+  add_input_file(*cmd, "RESULTS", args->csv, "a results.csv of `epobvh experiment run`");
   cmd->add_option("--scene", args->scene, "only this scene (default: every scene)");
   cmd->add_option("--rays", args->rays, "only this ray type: diffuse, primary, ao (default: all)");
   cmd->add_option("--loss", args->loss, "none, huber or cauchy")->capture_default_str();

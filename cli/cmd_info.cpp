@@ -12,8 +12,7 @@ void add_info_command(CLI::App& app) {
     std::string path;
     BuildOptions options;  // only the costs: --ct, --ci
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("info", "print the summary of a .bvh file");
+  auto [cmd, args] = add_command<Args>(app, "info", "print the summary of a .bvh file");
   cmd->add_option("BVH", args->path, "a .bvh file")->required();
   add_build_options(*cmd, args->options, {"ct", "ci"});
   cmd->callback([args] {

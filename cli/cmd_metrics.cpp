@@ -40,9 +40,8 @@ void add_metrics_command(CLI::App& app) {
     std::size_t worst = 10;
     RayArgs rays;
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "metrics",
+  auto [cmd, args] = add_command<Args>(
+      app, "metrics",
       "measure a tree: SAH, exact EPO, the predictor, counts and (with --rays) the "
       "measured traversal cost; build it now or read it with --bvh");
   add_tree_source(*cmd, args->spec, args->builder, args->bvh);

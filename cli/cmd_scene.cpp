@@ -10,8 +10,7 @@ void add_scene_command(CLI::App& app) {
     std::string spec;
     LoadOptions load;
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("scene", "load a scene and print its summary");
+  auto [cmd, args] = add_command<Args>(app, "scene", "load a scene and print its summary");
   add_scene_argument(*cmd, args->spec);
   add_load_options(*cmd, args->load);
   cmd->callback([args] {

@@ -45,9 +45,9 @@ void add_trace_command(CLI::App& app) {
     std::string spec, builder, bvh, json, heatmap, compare, compare_builder;
     RayArgs rays;
   };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "trace", "trace ray sets through a tree with the counting kernel, cross-check with Embree");
+  auto [cmd, args] = add_command<Args>(
+      app, "trace",
+      "trace ray sets through a tree with the counting kernel, cross-check with Embree");
   add_tree_source(*cmd, args->spec, args->builder, args->bvh);
   cmd->add_option("--json", args->json, "also write the report as JSON (keys: docs/cli.md)");
   cmd->add_option("--heatmap", args->heatmap, "write the primary rays' cost per pixel as a PNG");

@@ -80,6 +80,11 @@ void add_load_options(CLI::App& cmd, LoadOptions& o) {
                "keep zero-area triangles (non-finite ones are always dropped)");
 }
 
+CLI::Option* add_input_file(CLI::App& cmd, const std::string& name, std::string& path,
+                            const std::string& help) {
+  return cmd.add_option(name, path, help)->required()->check(CLI::ExistingFile);
+}
+
 CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec) {
   return cmd
       .add_option(

@@ -1,4 +1,7 @@
 #pragma once
+
+#include <memory>
+#include <utility>
 // What the subcommands share: the option names every subcommand spells the same way, loading a
 // scene with its warnings, getting a tree (built now or read from a .bvh file), and progress lines.
 
@@ -29,6 +32,17 @@ CLI::Option* add_builder_option(CLI::App& cmd, std::string& name);
 void add_load_options(CLI::App& cmd, LoadOptions& o);
 // SCENE, required: a scene file or a builtin spec.
 CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec);
+
+// A subcommand and the arguments its callback reads, kept alive as long as the command.
+template <typename Args>
+std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& parent, const std::string& name,
+                                                        const std::string& help) {
+  return {parent.add_subcommand(name, help), std::make_shared<Args>()};
+}
+
+// A required positional argument naming a file that must exist.
+CLI::Option* add_input_file(CLI::App& cmd, const std::string& name, std::string& path,
+                            const std::string& help);
 // SCENE, and --builder NAME or --bvh FILE: the tree built now or read (get_tree() checks that
 // exactly one is given).
 void add_tree_source(CLI::App& cmd, std::string& spec, std::string& builder, std::string& bvh);

@@ -8,6 +8,14 @@
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/error.h"
 
+namespace epobvh {
+
+// The JSON keys of a tree's statistics are its fields' names.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TreeStats, sah, nodes, inner, leaves, refs, max_depth,
+                                   mean_leaf_depth, leaf_sizes)
+
+}  // namespace epobvh
+
 namespace epobvh::cli {
 
 namespace {
@@ -35,16 +43,7 @@ nlohmann::json to_json(const BuildOptions& options) {
   return j;
 }
 
-nlohmann::json to_json(const TreeStats& st) {
-  return {{"sah", st.sah},
-          {"nodes", st.nodes},
-          {"inner", st.inner},
-          {"leaves", st.leaves},
-          {"refs", st.refs},
-          {"max_depth", st.max_depth},
-          {"mean_leaf_depth", st.mean_leaf_depth},
-          {"leaf_sizes", st.leaf_sizes}};
-}
+nlohmann::json to_json(const TreeStats& st) { return nlohmann::json(st); }
 
 nlohmann::json to_json(const EpoResult& e) {
   nlohmann::json depth = nlohmann::json::array();

@@ -2,6 +2,7 @@
 # repeated as find_dependency() calls in epobvhConfig.cmake.in for consumers of the package.
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

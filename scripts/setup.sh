@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libembree-dev libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libceres-dev
-  libtbb-dev libomp-dev
+  libtbb-dev libomp-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
   libassimp-dev libstb-dev zlib1g-dev

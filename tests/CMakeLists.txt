@@ -39,9 +39,11 @@ if(TARGET test_metrics AND CGAL_FOUND)
   target_link_libraries(test_metrics PRIVATE CGAL::CGAL)
 endif()
 
-# A project outside this tree finds the installed package and links epobvh::epobvh.
+# A project outside this tree finds the installed package and links epobvh::epobvh. It is built
+# with this build's flags: a consumer of sanitized libraries links the sanitizers' runtime too.
 add_test(NAME consumer_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+          "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_package PROPERTIES LABELS package TIMEOUT 600)

@@ -6,6 +6,7 @@
 // bins. O(n) per node.
 
 #include <algorithm>
+#include <boost/container/small_vector.hpp>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -18,6 +19,11 @@
 namespace epobvh {
 
 inline constexpr int kMaxBins = 256;
+
+// The bins of a node, on the stack up to the default bin count: a search allocates nothing per
+// node, which keeps the small nodes, the vast majority, cheap.
+template <typename T>
+using BinVector = boost::container::small_vector<T, 32>;
 
 // Embree's bin count, min(bins, 4 + n / 20): a small node has few distinct centres, and binning
 // it finely costs more than it finds.
@@ -45,7 +51,7 @@ struct BinMapping {
 // A node's bins on the three axes.
 template <SplitCost C>
 struct AxisBins {
-  std::vector<typename C::Bin> axis[3];
+  BinVector<typename C::Bin> axis[3];
 
   AxisBins(const C& cost, const typename C::Context& ctx, int bins) {
     for (auto& a : axis) a.assign(std::size_t(bins), cost.empty_bin(ctx));
@@ -89,14 +95,14 @@ struct ScoredSides {
 // nodes have few of them, and scoring only those is what makes the search cheap there.
 template <SplitCost C, typename Take>
 void sweep_bins(const NodeInfo& node, const C& cost, const typename C::State& state,
-                const typename C::Context& ctx, const std::vector<typename C::Bin>& bins,
+                const typename C::Context& ctx, const BinVector<typename C::Bin>& bins,
                 Take&& take) {
-  std::vector<int> used;
+  BinVector<int> used;
   for (int i = 0; i < int(bins.size()); ++i)
     if (bins[std::size_t(i)].count != 0) used.push_back(i);
   const std::size_t m = used.size();
   if (m < 2) return;
-  std::vector<typename C::Bin> suffix(m, cost.empty_bin(ctx));  // suffix[j]: bins used[j .. m)
+  BinVector<typename C::Bin> suffix(m, cost.empty_bin(ctx));  // suffix[j]: bins used[j .. m)
   suffix[m - 1] = bins[std::size_t(used[m - 1])];
   for (std::size_t j = m - 1; j-- > 1;) {
     suffix[j] = suffix[j + 1];

@@ -64,12 +64,12 @@ struct ForeignPart {
 }  // namespace
 
 int EpoCost::slabs_for(std::size_t n) const {
-  return alpha > 0 && n >= kMinEpoNode ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
+  return alpha > 0 ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
 }
 
 EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins) const {
   EpoContext ctx;
-  if (!(alpha > 0) || node.size() < kMinEpoNode) return ctx;
+  if (!(alpha > 0)) return ctx;
   ctx.h = std::min(node_bins, kMaxSlabs);
   grids(node.bounds, ctx.h, ctx.grid);
   ctx.foreign.area = s.foreign_area;
@@ -132,7 +132,7 @@ void EpoCost::merge(const Context& ctx, Bin& b, const Bin& o) const {
 }
 
 std::pair<double, double> EpoCost::overlaps(const Context& ctx, const Bin& l, const Bin& r) const {
-  if (ctx.h == 0) return {0.0, 0.0};  // the EPO term is 0 where nothing is estimated
+  if (ctx.h == 0) return {0.0, 0.0};
   const Boxf both = intersect(l.box, r.box);
   return {estimate(ctx.foreign, ctx.h, ctx.grid, l.box) + estimate(r.slabs, ctx.h, ctx.grid, both),
           estimate(ctx.foreign, ctx.h, ctx.grid, r.box) + estimate(l.slabs, ctx.h, ctx.grid, both)};
@@ -278,8 +278,8 @@ std::pair<EpoState, EpoState> EpoCost::child_states(
       child_foreign(*triangles, *areas, s, c.left, c.right, unique_refs, slabs_for(c.left.size()));
   r.second =
       child_foreign(*triangles, *areas, s, c.right, c.left, unique_refs, slabs_for(c.right.size()));
-  r.first.estimate = notes && !std::isnan(notes->first) ? notes->first : r.first.foreign_area;
-  r.second.estimate = notes && !std::isnan(notes->second) ? notes->second : r.second.foreign_area;
+  r.first.estimate = notes ? notes->first : r.first.foreign_area;
+  r.second.estimate = notes ? notes->second : r.second.foreign_area;
   return r;
 }
 

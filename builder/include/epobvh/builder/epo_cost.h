@@ -16,7 +16,6 @@
 // triangles, so summing C_n * Area over the tree gives the exact EPO.
 
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -31,11 +30,6 @@ namespace epobvh {
 
 // Slabs per axis of the histograms: at most this many (fewer for small nodes, which have few bins).
 inline constexpr int kMaxSlabs = 16;
-
-// Nodes of fewer references are split by the SAH term alone (their foreign lists stay exact, for
-// the leaf cost and the statistics): their overlap is a small part of the EPO, and their
-// histograms were a fifth of the build (docs/results.md, "Small nodes").
-inline constexpr std::size_t kMinEpoNode = 16;
 
 // A surface's area histograms on the three axes of a node's box, h slabs each, and its area.
 struct Slabs3 {
@@ -86,7 +80,7 @@ struct EpoCost {
   using Context = EpoContext;
   using Bin = EpoBin;
   using Item = EpoItem;
-  using Note = double;  // the estimated overlap O_X of a side; NaN where nothing was estimated
+  using Note = double;  // the estimated overlap O_X of a side
 
   SahCost sah;
   double alpha = 0;
@@ -125,7 +119,6 @@ struct EpoCost {
   }
   std::pair<Note, Note> notes(const NodeInfo&, const State&, const Context& ctx, const Bin& l,
                               const Bin& r) const {
-    if (ctx.h == 0) return {NAN, NAN};
     return overlaps(ctx, l, r);
   }
   std::pair<State, State> child_states(const NodeInfo& node, const State& s, const Children& c,

@@ -39,7 +39,10 @@ std::optional<T> parse_number(std::string_view t) {
 // Iterates the lines of a text; `line` is 1-based.
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : rest_(text) {}
+  // A UTF-8 byte order mark before the first line is no part of it (editors on Windows write one).
+  explicit LineReader(std::string_view text) : rest_(text) {
+    if (rest_.starts_with("\xEF\xBB\xBF")) rest_.remove_prefix(3);
+  }
   // A final newline does not start another line.
   bool next(std::string_view& out) {
     if (done_ || (rest_.empty() && line_ > 0)) return false;

@@ -119,6 +119,15 @@ TEST(ObjLoader, CornerFormsPolygonsNegativeAndForwardIndices) {
   EXPECT_EQ(s.name, path);
 }
 
+// A byte order mark before the first vertex: the vertex is read, and the face is the triangle.
+TEST(ObjLoader, ByteOrderMarkIsSkipped) {
+  TempDir dir;
+  const std::string path = dir.file("bom.obj");
+  write_file(path, "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+  const Scene s = load_scene(path);
+  expect_triangles(s.triangles, {tri(P0, P1, P2)});
+}
+
 TEST(ObjLoader, PentagonIsFanTriangulated) {
   TempDir dir;
   const std::string path = dir.file("pentagon.obj");

@@ -14,8 +14,9 @@ void add_build_command(CLI::App& app) {
   auto [cmd, args] = add_command<Args>(app, "build", "build a tree and write it as a .bvh file");
   add_scene_argument(*cmd, args->spec);
   add_builder_option(*cmd, args->builder)->required();
-  cmd->add_option("-o,--output", args->out, "the .bvh file to write (docs/bvh-format.md)")
-      ->required();
+  output_path(
+      *cmd, cmd->add_option("-o,--output", args->out, "the .bvh file to write (docs/bvh-format.md)")
+                ->required());
   add_tree_options(*cmd, *args);
   cmd->callback([args] {
     const Scene scene = load(args->spec, args->load);

@@ -49,12 +49,14 @@ void add_trace_command(CLI::App& app) {
       app, "trace",
       "trace ray sets through a tree with the counting kernel, cross-check with Embree");
   add_tree_source(*cmd, args->spec, args->builder, args->bvh);
-  cmd->add_option("--json", args->json, "also write the report as JSON (keys: docs/cli.md)");
-  cmd->add_option("--heatmap", args->heatmap, "write the primary rays' cost per pixel as a PNG");
-  cmd->add_option("--compare", args->compare,
-                  "a second tree (.bvh) traced with the same rays, "
-                  "side by side in the heat map with one scale")
-      ->check(CLI::ExistingFile);
+  output_path(*cmd, cmd->add_option("--json", args->json,
+                                    "also write the report as JSON (keys: docs/cli.md)"));
+  output_path(*cmd, cmd->add_option("--heatmap", args->heatmap,
+                                    "write the primary rays' cost per pixel as a PNG"));
+  input_path(*cmd, cmd->add_option("--compare", args->compare,
+                                   "a second tree (.bvh) traced with the same rays, "
+                                   "side by side in the heat map with one scale")
+                       ->check(CLI::ExistingFile));
   cmd->add_option("--compare-builder", args->compare_builder,
                   "a second tree built now by this builder (instead of --compare)");
   add_tree_options(*cmd, *args);

@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <filesystem>
+#include <map>
+#include <vector>
+
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/bvh_io.h"
@@ -80,23 +84,68 @@ void add_load_options(CLI::App& cmd, LoadOptions& o) {
                "keep zero-area triangles (non-finite ones are always dropped)");
 }
 
+namespace {
+
+// The options that name files, by command. Options live as long as their command, which is
+// the program's lifetime.
+struct Paths {
+  std::vector<const CLI::Option*> inputs, outputs;
+};
+std::map<const CLI::App*, Paths>& paths() {
+  static std::map<const CLI::App*, Paths> p;
+  return p;
+}
+
+std::vector<std::string> values(const CLI::Option* opt) {
+  return opt->count() > 0 ? opt->results() : std::vector<std::string>{};
+}
+
+}  // namespace
+
+CLI::Option* input_path(const CLI::App& cmd, CLI::Option* opt) {
+  paths()[&cmd].inputs.push_back(opt);
+  return opt;
+}
+
+CLI::Option* output_path(const CLI::App& cmd, CLI::Option* opt) {
+  paths()[&cmd].outputs.push_back(opt);
+  return opt;
+}
+
+void refuse_writing_over_inputs(const CLI::App& cmd) {
+  const auto it = paths().find(&cmd);
+  if (it == paths().end()) return;
+  namespace fs = std::filesystem;
+  for (const CLI::Option* out : it->second.outputs)
+    for (const std::string& o : values(out))
+      for (const CLI::Option* in : it->second.inputs)
+        for (const std::string& i : values(in)) {
+          std::error_code ec;
+          if (fs::exists(o, ec) && fs::exists(i, ec) && fs::equivalent(o, i, ec))
+            throw InputError(fmt::format("{} {}: that is the input {}; refusing to write over it",
+                                         out->get_name(), o, in->get_name()));
+        }
+}
+
 CLI::Option* add_input_file(CLI::App& cmd, const std::string& name, std::string& path,
                             const std::string& help) {
-  return cmd.add_option(name, path, help)->required()->check(CLI::ExistingFile);
+  return input_path(cmd, cmd.add_option(name, path, help)->required()->check(CLI::ExistingFile));
 }
 
 CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec) {
-  return cmd
-      .add_option(
-          "SCENE", spec,
-          "a scene file (.obj .ply .gltf .glb, optionally .gz) or builtin:KIND?tris=N&seed=S")
-      ->required();
+  return input_path(
+      cmd,
+      cmd.add_option(
+             "SCENE", spec,
+             "a scene file (.obj .ply .gltf .glb, optionally .gz) or builtin:KIND?tris=N&seed=S")
+          ->required());
 }
 
 void add_tree_source(CLI::App& cmd, std::string& spec, std::string& builder, std::string& bvh) {
   add_scene_argument(cmd, spec);
   add_builder_option(cmd, builder);
-  cmd.add_option("--bvh", bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile);
+  input_path(cmd,
+             cmd.add_option("--bvh", bvh, "a .bvh file built for SCENE")->check(CLI::ExistingFile));
 }
 
 void add_tree_options(CLI::App& cmd, TreeArgs& a, std::optional<double>* alpha) {

@@ -33,11 +33,20 @@ void add_load_options(CLI::App& cmd, LoadOptions& o);
 // SCENE, required: a scene file or a builtin spec.
 CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec);
 
+// Options that name files the command reads, and files it writes. A command refuses, before it
+// runs, to write a file over one it reads (`build scene.obj -o scene.obj`).
+CLI::Option* input_path(const CLI::App& cmd, CLI::Option* opt);
+CLI::Option* output_path(const CLI::App& cmd, CLI::Option* opt);
+// Throws InputError where an output option names the same file as an input option of `cmd`.
+void refuse_writing_over_inputs(const CLI::App& cmd);
+
 // A subcommand and the arguments its callback reads, kept alive as long as the command.
 template <typename Args>
 std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& parent, const std::string& name,
                                                         const std::string& help) {
-  return {parent.add_subcommand(name, help), std::make_shared<Args>()};
+  CLI::App* cmd = parent.add_subcommand(name, help);
+  cmd->parse_complete_callback([cmd] { refuse_writing_over_inputs(*cmd); });
+  return {cmd, std::make_shared<Args>()};
 }
 
 // A required positional argument naming a file that must exist.

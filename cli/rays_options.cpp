@@ -14,11 +14,13 @@ void add_ray_options(CLI::App& cmd, RayArgs& a) {
   cmd.add_option("--camera", a.camera,
                  "primary camera: \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\" (default: from the "
                  "scene bounds)");
-  cmd.add_option("--camera-file", a.camera_file, "a file with the camera in the same syntax")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--ray-file", a.ray_file, "trace the ray sets saved in this file")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--save-rays", a.save_rays, "save the generated ray sets to this file");
+  input_path(cmd, cmd.add_option("--camera-file", a.camera_file,
+                                 "a file with the camera in the same syntax")
+                      ->check(CLI::ExistingFile));
+  input_path(cmd, cmd.add_option("--ray-file", a.ray_file, "trace the ray sets saved in this file")
+                      ->check(CLI::ExistingFile));
+  output_path(
+      cmd, cmd.add_option("--save-rays", a.save_rays, "save the generated ray sets to this file"));
   cmd.add_flag("--no-embree-check", a.no_embree, "skip the cross-check with Embree's intersector");
 }
 

@@ -2,6 +2,8 @@
 // with a message that names the problem, and never crashes.
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "cli_run.h"
 
@@ -70,6 +72,28 @@ TEST(CliErrors, MissingFilesAreNamed) {
   EXPECT_NE(r.status, 0);
   EXPECT_TRUE(contains(r.err, bvh));
   expect_input_error(run_cli(dir, {"info", bvh}), {bvh});
+}
+
+// An output that names an input file is refused before anything is written, and the input keeps
+// its bytes.
+TEST(CliErrors, OutputsNeverOverwriteInputs) {
+  TempDir dir;
+  const std::string scene = dir.file("scene.obj"), text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  write_file(scene, text);
+  expect_input_error(run_cli(dir, {"build", scene, "--builder", "sah", "-o", scene}),
+                     {"--output", scene, "SCENE", "refusing to write over it"});
+  std::ifstream in(scene, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), text);
+  const std::string bvh = dir.file("tree.bvh");
+  ASSERT_EQ(run_cli(dir, {"build", scene, "--builder", "sah", "-o", bvh}).status, 0);
+  const auto size = std::filesystem::file_size(bvh);
+  expect_input_error(run_cli(dir, {"metrics", scene, "--bvh", bvh, "--json", bvh}),
+                     {"--json", "--bvh"});
+  EXPECT_EQ(std::filesystem::file_size(bvh), size);
+  // Another name for the same file is the same file.
+  expect_input_error(
+      run_cli(dir, {"trace", scene, "--builder", "sah", "--json", dir.file("./scene.obj")}),
+      {"--json", "SCENE"});
 }
 
 TEST(CliErrors, MalformedPlyNamesFileAndLine) {

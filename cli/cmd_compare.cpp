@@ -30,7 +30,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--builders", args->builders, "builders to compare (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(all_builders()));
-  output_path(*cmd, cmd->add_option("--json", args->json, "also write the rows as JSON"));
+  add_json_output(*cmd, args->json, "the rows");
   add_tree_options(*cmd, *args);
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);

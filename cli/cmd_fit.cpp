@@ -85,7 +85,7 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--loss-scale", args->loss_scale, "the robust loss's scale (0: automatic)")
       ->capture_default_str();
   cmd->add_flag("--no-intercept", args->no_intercept, "fit only m = k p");
-  output_path(*cmd, cmd->add_option("--json", args->json, "also write the fits as JSON"));
+  add_json_output(*cmd, args->json, "the fits");
   cmd->callback([args] {
     FitOptions o;
     o.loss = parse_loss(args->loss);

@@ -45,8 +45,7 @@ void add_metrics_command(CLI::App& app) {
       "measure a tree: SAH, exact EPO, the predictor, counts and (with --rays) the "
       "measured traversal cost; build it now or read it with --bvh");
   add_tree_source(*cmd, args->spec, args->builder, args->bvh);
-  output_path(*cmd, cmd->add_option("--json", args->json,
-                                    "also write the report as JSON (keys: docs/cli.md)"));
+  add_json_output(*cmd, args->json, "the report (keys: docs/cli.md)");
   output_path(*cmd, cmd->add_option("--epo-breakdown", args->breakdown,
                                     "write every node's EPO contribution to this CSV file"));
   cmd->add_option("--worst", args->worst, "how many of the worst EPO nodes to list")

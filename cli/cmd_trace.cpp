@@ -49,8 +49,7 @@ void add_trace_command(CLI::App& app) {
       app, "trace",
       "trace ray sets through a tree with the counting kernel, cross-check with Embree");
   add_tree_source(*cmd, args->spec, args->builder, args->bvh);
-  output_path(*cmd, cmd->add_option("--json", args->json,
-                                    "also write the report as JSON (keys: docs/cli.md)"));
+  add_json_output(*cmd, args->json, "the report (keys: docs/cli.md)");
   output_path(*cmd, cmd->add_option("--heatmap", args->heatmap,
                                     "write the primary rays' cost per pixel as a PNG"));
   input_path(*cmd, cmd->add_option("--compare", args->compare,

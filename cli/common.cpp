@@ -127,6 +127,10 @@ void refuse_writing_over_inputs(const CLI::App& cmd) {
         }
 }
 
+CLI::Option* add_json_output(CLI::App& cmd, std::string& path, const std::string& what) {
+  return output_path(cmd, cmd.add_option("--json", path, "also write " + what + " as JSON"));
+}
+
 CLI::Option* add_input_file(CLI::App& cmd, const std::string& name, std::string& path,
                             const std::string& help) {
   return input_path(cmd, cmd.add_option(name, path, help)->required()->check(CLI::ExistingFile));

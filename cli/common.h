@@ -37,6 +37,8 @@ CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec);
 // runs, to write a file over one it reads (`build scene.obj -o scene.obj`).
 CLI::Option* input_path(const CLI::App& cmd, CLI::Option* opt);
 CLI::Option* output_path(const CLI::App& cmd, CLI::Option* opt);
+// --json FILE: also write `what` (the command's report, rows, fits) as JSON.
+CLI::Option* add_json_output(CLI::App& cmd, std::string& path, const std::string& what);
 // Throws InputError where an output option names the same file as an input option of `cmd`.
 void refuse_writing_over_inputs(const CLI::App& cmd);
 

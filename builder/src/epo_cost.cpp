@@ -72,11 +72,11 @@ EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins)
   if (!(alpha > 0)) return ctx;
   ctx.h = std::min(node_bins, kMaxSlabs);
   grids(node.bounds, ctx.h, ctx.grid);
-  ctx.foreign.area = s.foreign_area;
   if (s.h == ctx.h) {  // handed down on this node's grid
     ctx.foreign = s.foreign_slabs;
     return ctx;
   }
+  ctx.foreign.area = s.foreign_area;
   const Boxd box(node.bounds);
   for (const ForeignTriangle& f : s.foreign)
     polygon_slabs3(clip((*triangles)[f.tri], box), ctx.grid,
@@ -212,7 +212,8 @@ bool add_contained(const Triangle* triangles, const Candidate& c, int h, const S
   return true;
 }
 
-// Adds the piece of triangle c.tri inside `box` to the foreign list, clipping it, if it has area.
+// Adds the piece of triangle t (candidate c) inside the child's box to the foreign list, clipping
+// it, if it has area.
 void add_clipped(const Triangle& t, const Candidate& c, const Boxf& child, int h,
                  const SlabGrid* grid, ForeignPart& out) {
   const Boxf tb = t.bounds();

@@ -46,8 +46,8 @@ Bvh capped_spatial_build(double price, double allowance, std::size_t start, Buil
         break;
       }
     }
-    const double floor = price > 0 ? 1.25 * price : next;
-    price = attempt + 1 >= kTries ? INFINITY : std::max(next, floor);
+    const double least = price > 0 ? 1.25 * price : next;
+    price = attempt + 1 >= kTries ? INFINITY : std::max(next, least);
   }
 }
 

@@ -84,6 +84,7 @@ EpoCost make_cost(const std::vector<Triangle>& triangles, const std::vector<doub
   cost.scale = a_p > 0 ? root_area / a_p : 0.0;
   cost.depth_weight = uses_depth_weight(o);
   cost.max_leaf = o.max_leaf;
+  cost.min_refs = std::size_t(resolved_epo_min_refs(o));
   cost.bins = o.bins;
   cost.unique_refs = unique;
   cost.triangles = &triangles;

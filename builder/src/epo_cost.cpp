@@ -1,7 +1,9 @@
 #include "epobvh/builder/epo_cost.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 
 #include "epobvh/builder/binned_search.h"
 #include "epobvh/core/clip.h"
@@ -11,14 +13,20 @@ namespace epobvh {
 
 namespace {
 
-// The triangles of `refs` in increasing order, each once (a node may hold several pieces of one
-// triangle after pre-splitting).
-std::vector<std::uint32_t> triangles_of(std::span<const Reference> refs) {
-  std::vector<std::uint32_t> t(refs.size());
-  for (std::size_t i = 0; i < refs.size(); ++i) t[i] = refs[i].tri;
-  std::sort(t.begin(), t.end());
-  t.erase(std::unique(t.begin(), t.end()), t.end());
-  return t;
+// A mark per triangle, one array per thread, for set membership in O(1) where sorting a node's
+// triangles cost more than the rest of its foreign list. Each call hands out two values no
+// triangle holds yet. Its user must not wait on other tasks while it reads the marks (a task run
+// meanwhile on this thread would take fresh values and overwrite them).
+std::uint32_t* fresh_marks(std::size_t triangles, std::uint32_t& first) {
+  thread_local std::vector<std::uint32_t> marks;
+  thread_local std::uint32_t next = 1;
+  if (marks.size() < triangles || next > UINT32_MAX - 2) {
+    marks.assign(std::max(triangles, marks.size()), 0);
+    next = 1;
+  }
+  first = next;
+  next += 2;
+  return marks.data();
 }
 
 void grids(const Boxf& b, int h, SlabGrid* grid) {
@@ -46,6 +54,23 @@ double estimate(const Slabs3& t, int h, const SlabGrid* grid, const Boxf& b) {
   return est;
 }
 
+// est(Q(X), B) of a side X: its histogram on its axis, evenly spread over its box on the others.
+double estimate(const EpoBin& x, const SlabGrid* grid, const Boxf& b) {
+  if (b.empty() || x.axis < 0 || !(x.slabs.area > 0)) return 0.0;
+  const int a = x.axis;
+  double est =
+      slab_range({x.slabs.v.data(), std::size_t(grid[a].slabs)}, grid[a], b.lo[a], b.hi[a]);
+  for (int k = 0; k < 3; ++k) {
+    const double w = double(x.box.hi[k]) - double(x.box.lo[k]);
+    if (k != a && w > 0)
+      est *= std::clamp((std::min(double(b.hi[k]), double(x.box.hi[k])) -
+                         std::max(double(b.lo[k]), double(x.box.lo[k]))) /
+                            w,
+                        0.0, 1.0);
+  }
+  return est;
+}
+
 // Whether triangle t (bounds tb) can have positive area in box b, which its bounds overlap: not
 // where the overlap is a plane that t crosses (a crossing triangle meets a plane in a segment);
 // a triangle lying in that plane keeps its area (boxes are closed).
@@ -64,12 +89,12 @@ struct ForeignPart {
 }  // namespace
 
 int EpoCost::slabs_for(std::size_t n) const {
-  return alpha > 0 ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
+  return alpha > 0 && n >= min_refs ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
 }
 
 EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins) const {
   EpoContext ctx;
-  if (!(alpha > 0)) return ctx;
+  if (!(alpha > 0) || node.size() < min_refs) return ctx;
   ctx.h = std::min(node_bins, kMaxSlabs);
   grids(node.bounds, ctx.h, ctx.grid);
   if (s.h == ctx.h) {  // handed down on this node's grid
@@ -116,26 +141,25 @@ EpoItem EpoCost::measure(const Context& ctx, const Reference& r) const {
   return item;
 }
 
-void EpoCost::add(const Context& ctx, Bin& b, const Item& item) const {
+void EpoCost::add(const Context&, Bin& b, const Item& item) const {
   b.SahBin::add(item.box);
   b.slabs.area += item.area;
-  for (int k = 0; k < 3; ++k) {
-    double* dst = b.slabs.v.data() + k * ctx.h + item.s0[k];
-    for (int i = 0; i < item.n[k]; ++i) dst[i] += item.v[k][i];
-  }
+  const int k = b.axis;
+  double* dst = b.slabs.v.data() + item.s0[k];
+  for (int i = 0; i < item.n[k]; ++i) dst[i] += item.v[k][i];
 }
 
 void EpoCost::merge(const Context& ctx, Bin& b, const Bin& o) const {
   b.SahBin::merge(o);
   b.slabs.area += o.slabs.area;
-  for (int i = 0; i < 3 * ctx.h; ++i) b.slabs.v[std::size_t(i)] += o.slabs.v[std::size_t(i)];
+  for (int i = 0; i < ctx.h; ++i) b.slabs.v[std::size_t(i)] += o.slabs.v[std::size_t(i)];
 }
 
 std::pair<double, double> EpoCost::overlaps(const Context& ctx, const Bin& l, const Bin& r) const {
   if (ctx.h == 0) return {0.0, 0.0};
   const Boxf both = intersect(l.box, r.box);
-  return {estimate(ctx.foreign, ctx.h, ctx.grid, l.box) + estimate(r.slabs, ctx.h, ctx.grid, both),
-          estimate(ctx.foreign, ctx.h, ctx.grid, r.box) + estimate(l.slabs, ctx.h, ctx.grid, both)};
+  return {estimate(ctx.foreign, ctx.h, ctx.grid, l.box) + estimate(r, ctx.grid, both),
+          estimate(ctx.foreign, ctx.h, ctx.grid, r.box) + estimate(l, ctx.grid, both)};
 }
 
 double EpoCost::weight(std::size_t n) const {
@@ -172,15 +196,14 @@ std::vector<Candidate> foreign_candidates(const std::vector<double>& areas, cons
   }
   // In reference order, as in the unique case, so that a tree without duplicated references is
   // the same bits either way. A piece's box may not hold all of the triangle that reaches into the
-  // child's box, so the whole triangle is the candidate.
-  const std::vector<std::uint32_t> mine = triangles_of(child.refs),
-                                   theirs = triangles_of(sibling.refs);
-  std::vector<char> taken(theirs.size(), 0);
+  // child's box, so the whole triangle is the candidate, once.
+  std::uint32_t mine = 0;
+  std::uint32_t* mark = fresh_marks(areas.size(), mine);
+  const std::uint32_t taken = mine + 1;
+  for (const Reference& r : child.refs) mark[r.tri] = mine;
   for (const Reference& r : sibling.refs) {
-    const auto k =
-        std::size_t(std::lower_bound(theirs.begin(), theirs.end(), r.tri) - theirs.begin());
-    if (taken[k] || std::binary_search(mine.begin(), mine.end(), r.tri)) continue;
-    taken[k] = 1;
+    if (mark[r.tri] == mine || mark[r.tri] == taken) continue;
+    mark[r.tri] = taken;
     cand.push_back({r.tri, false, 0.0, Boxf{}});
   }
   return cand;
@@ -274,14 +297,16 @@ EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector
 std::pair<EpoState, EpoState> EpoCost::child_states(
     const NodeInfo&, const State& s, const Children& c,
     const std::optional<std::pair<Note, Note>>& notes) const {
-  std::pair<EpoState, EpoState> r;
-  r.first =
-      child_foreign(*triangles, *areas, s, c.left, c.right, unique_refs, slabs_for(c.left.size()));
-  r.second =
-      child_foreign(*triangles, *areas, s, c.right, c.left, unique_refs, slabs_for(c.right.size()));
-  r.first.estimate = notes ? notes->first : r.first.foreign_area;
-  r.second.estimate = notes ? notes->second : r.second.foreign_area;
-  return r;
+  auto state = [&](const NodeInfo& child, const NodeInfo& sibling, const Note* note) {
+    EpoState x;
+    if (child.size() >= min_refs)
+      x = child_foreign(*triangles, *areas, s, child, sibling, unique_refs,
+                        slabs_for(child.size()));
+    x.estimate = note ? *note : x.foreign_area;
+    return x;
+  };
+  return {state(c.left, c.right, notes ? &notes->first : nullptr),
+          state(c.right, c.left, notes ? &notes->second : nullptr)};
 }
 
 }  // namespace epobvh

@@ -195,6 +195,9 @@ std::vector<BuildOption> rows() {
              epo,
              "weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); auto: depth, "
              "plain with spatial splits"),
+      integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
+              "nodes of fewer references are split by the SAH alone, without EPO estimate; "
+              "auto: 32 with object splits, 1 (all nodes) with spatial splits"),
       set_in(ConfigTable::none,
              integer("threads", &O::threads, {0, 65536, false, "all cores"}, {},
                      "worker threads; every tree and result is the same for every value")),
@@ -387,6 +390,7 @@ std::string build_option_keys() {
 
 BuildOptions resolved(BuildOptions o) {
   o.epo_depth_weight = uses_depth_weight(o);
+  o.epo_min_refs = resolved_epo_min_refs(o);
   return o;
 }
 

@@ -46,7 +46,7 @@ Boxf piece_bounds(const Polygon& p, const Boxf& box) {
 // plane after plane, so a reference crossing k planes costs one clip and 2k half-plane clips.
 void bin_pieces(std::span<const Reference> refs, const std::vector<Triangle>& tris, int axis,
                 int bins, SpatialBins& out) {
-  Polygon left, right;
+  Polygon left, rest[2];  // the part right of the last plane, alternating between two buffers
   for (const Reference& r : refs) {
     const int b0 = bin_of(out, bins, r.bounds.lo[axis]), b1 = bin_of(out, bins, r.bounds.hi[axis]);
     ++out.enter[std::size_t(b0)];
@@ -56,17 +56,16 @@ void bin_pieces(std::span<const Reference> refs, const std::vector<Triangle>& tr
       continue;
     }
     const Triangle& t = tris[r.tri];
-    Polygon cur = r.bounds.contains(t.bounds()) ? to_polygon(t) : clip(t, Boxd(r.bounds));
-    for (int b = b0; b < b1; ++b) {
+    int c = 0;
+    rest[c] = r.bounds.contains(t.bounds()) ? to_polygon(t) : clip(t, Boxd(r.bounds));
+    for (int b = b0; b < b1; ++b, c = 1 - c) {
       const float plane = out.plane(b + 1);
-      clip_half(cur, axis, plane, -1.0, left);
-      clip_half(cur, axis, plane, +1.0, right);
+      split(rest[c], axis, plane, left, rest[1 - c]);
       Boxf lb = piece_bounds(left, r.bounds);
       lb.hi[axis] = std::min(lb.hi[axis], plane);
       out.bounds[std::size_t(b)].extend(lb);
-      cur = right;
     }
-    Boxf last = piece_bounds(cur, r.bounds);
+    Boxf last = piece_bounds(rest[c], r.bounds);
     last.lo[axis] = std::max(last.lo[axis], out.plane(b1));
     out.bounds[std::size_t(b1)].extend(last);
   }

@@ -1,6 +1,9 @@
 #include "epobvh/core/clip.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <utility>
 
 namespace epobvh {
@@ -88,18 +91,56 @@ Polygon clip(const Polygon& p, const Boxd& b) {
 
 PolygonSplit split(const Polygon& p, int axis, double pos) {
   PolygonSplit s;
-  clip_half(p, axis, pos, -1.0, s.left);
-  clip_half(p, axis, pos, +1.0, s.right);
+  split(p, axis, pos, s.left, s.right);
   return s;
 }
+
+// clip_half's step on both sides at once. A crossing point is computed once: clip_half's t on the
+// low side, (-da) / ((-da) - (-db)), equals da / (da - db) exactly, negation being exact.
+void split(const Polygon& p, int axis, double pos, Polygon& left, Polygon& right) {
+  left.n = right.n = 0;
+  const auto push = [](Polygon& out, const Vec3d& x) {
+    if (out.n < int(out.v.size())) out.v[out.n++] = x;
+  };
+  for (int i = 0; i < p.n; ++i) {
+    const Vec3d& a = p.v[i];
+    const Vec3d& b = p.v[i + 1 == p.n ? 0 : i + 1];
+    const double da = a[axis] - pos, db = b[axis] - pos;
+    if (da <= 0) push(left, a);
+    if (da >= 0) push(right, a);
+    if ((da < 0 && db > 0) || (da > 0 && db < 0)) {
+      const double t = da / (da - db);
+      Vec3d x = a + (b - a) * t;
+      x[axis] = pos;
+      push(left, x);
+      push(right, x);
+    }
+  }
+}
+
+namespace {
+
+// std::nextafter(f, +-INFINITY) for a finite f, inline: the spatial binning rounds every piece's
+// bounds, and the library call cost a tenth of it. Stepping the bits moves away from zero for
+// the sign's direction and toward it against; from a zero both ways start at the smallest
+// subnormal.
+float next_float(float f, bool up) {
+  if (f == 0.0f)
+    return up ? std::numeric_limits<float>::denorm_min()
+              : -std::numeric_limits<float>::denorm_min();
+  const auto u = std::bit_cast<std::uint32_t>(f);
+  return std::bit_cast<float>((f > 0.0f) == up ? u + 1 : u - 1);
+}
+
+}  // namespace
 
 Boxf round_outward(const Boxd& b) {
   if (b.empty()) return {};
   Boxf r;
   for (int a = 0; a < 3; ++a) {
     float lo = float(b.lo[a]), hi = float(b.hi[a]);
-    if (double(lo) > b.lo[a]) lo = std::nextafter(lo, -INFINITY);
-    if (double(hi) < b.hi[a]) hi = std::nextafter(hi, INFINITY);
+    if (double(lo) > b.lo[a]) lo = next_float(lo, false);
+    if (double(hi) < b.hi[a]) hi = next_float(hi, true);
     r.lo[a] = lo;
     r.hi[a] = hi;
   }

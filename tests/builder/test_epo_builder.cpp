@@ -107,7 +107,8 @@ TEST(EpoBuilder, SpatialPriceRationsTheReferences) {
   BuildOptions o = epo_options(0.5);
   o.spatial_splits = true;
   o.max_refs = 0;
-  o.epo_depth_weight = true;  // the object-split default
+  o.epo_depth_weight = true;  // the object-split defaults
+  o.epo_min_refs = resolved_epo_min_refs(epo_options(0.5));
   o.spatial_price = 1e6;
   EXPECT_TRUE(build(t, "epo", o) == build(t, "epo", epo_options(0.5)));
   std::size_t last = t.size();
@@ -228,14 +229,15 @@ TEST(EpoPresplit, CutsTheSpanningTriangleAndLowersEpo) {
 }
 
 // The foreign lists make each node's overlap exact: per node and summed, against the EPO walk of
-// metrics/epo.h, which shares no code with the builder beyond the clipping kernel.
+// metrics/epo.h, which shares no code with the builder beyond the clipping kernel. With
+// epo_min_refs 1 every node has its list.
 TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
-  BuildOptions presplit = epo_options(0.5);
+  BuildOptions every = epo_options(0.5);
+  every.epo_min_refs = 1;
+  BuildOptions presplit = every;
   presplit.presplit_budget = 0.3;  // pieces that meet in a leaf are merged after the build
-  for (const auto& [kind, o] : {std::pair{"room", epo_options(0.5)},
-                                {"soup", epo_options(0.5)},
-                                {"tilted", epo_options(0.5)},
-                                {"room", presplit}}) {
+  for (const auto& [kind, o] :
+       {std::pair{"room", every}, {"soup", every}, {"tilted", every}, {"room", presplit}}) {
     const auto t = scene(kind);
     EpoBuildStats stats;
     const Bvh bvh = build_epo(t, o, stats);

@@ -82,6 +82,7 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"presplit_budget", num(d.presplit_budget)},
       {"presplit_priority", d.presplit_by_overlap ? "overlap" : "area"},
       {"epo_weight", d.epo_depth_weight ? (*d.epo_depth_weight ? "depth" : "plain") : "auto"},
+      {"epo_min_refs", std::to_string(d.epo_min_refs)},
       {"threads", std::to_string(d.threads)},
       {"seed", std::to_string(d.seed)},
   };
@@ -168,7 +169,7 @@ std::vector<double> out_of_range(const BuildOption& row) {
     v.push_back(below == 0 && !r.zero_means.empty() ? -1 : below);
   }
   if (std::isfinite(r.max)) v.push_back(r.max + 1);
-  if (!r.zero_means.empty() && r.min > 0) v.push_back(r.min / 2);
+  if (!r.zero_means.empty() && r.min > 0 && row.kind == OptionKind::number) v.push_back(r.min / 2);
   if (row.kind == OptionKind::number) {
     v.push_back(std::numeric_limits<double>::quiet_NaN());
     v.push_back(std::numeric_limits<double>::infinity());

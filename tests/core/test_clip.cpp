@@ -172,5 +172,51 @@ TEST(SplitReference, RandomCasesKeepTheInvariants) {
   }
 }
 
+// round_outward gives the smallest float box around a double box: each bound is the double
+// rounded to float, stepped once outward (std::nextafter) where rounding went inward.
+TEST(Clip, RoundOutwardIsTheSmallestFloatBoxAround) {
+  auto reference_lo = [](double x) {
+    const float f = float(x);
+    return double(f) > x ? std::nextafter(f, -INFINITY) : f;
+  };
+  auto reference_hi = [](double x) {
+    const float f = float(x);
+    return double(f) < x ? std::nextafter(f, INFINITY) : f;
+  };
+  std::vector<double> xs = {0.0,          -0.0,          1e-46,  -1e-46,  1e-40,
+                            -1e-40,       0.1,           -0.1,   1.0 / 3, -1.0 / 3,
+                            3.4028235e38, -3.4028235e38, 3.5e38, -3.5e38, 1e300};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  for (int i = 0; i < 1000; ++i) xs.push_back(u(rng));
+  for (double x : xs) {
+    const Boxf b = round_outward(Boxd(Vec3d(x, x, x), Vec3d(x, x, x)));
+    EXPECT_EQ(b.lo.x, reference_lo(x)) << x;
+    EXPECT_EQ(b.hi.x, reference_hi(x)) << x;
+    EXPECT_LE(double(b.lo.x), x);
+    EXPECT_GE(double(b.hi.x), x);
+  }
+}
+
+// split() gives both halves of clip_half, corner for corner.
+TEST(Clip, SplitIsBothHalvesOfClipHalf) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 2000; ++i) {
+    Polygon p = to_polygon(Triangle{Vec3f(float(u(rng)), float(u(rng)), float(u(rng))),
+                                    Vec3f(float(u(rng)), float(u(rng)), float(u(rng))),
+                                    Vec3f(float(u(rng)), 0.0f, float(u(rng)))});
+    const int axis = i % 3;
+    const double pos = i % 7 == 0 ? 0.0 : u(rng);  // 0 on y: the third corner lies in the plane
+    Polygon left, right;
+    split(p, axis, pos, left, right);
+    const Polygon l = clip_half(p, axis, pos, -1.0), r = clip_half(p, axis, pos, +1.0);
+    ASSERT_EQ(left.n, l.n);
+    ASSERT_EQ(right.n, r.n);
+    for (int k = 0; k < l.n; ++k) EXPECT_TRUE(left.v[k] == l.v[k]);
+    for (int k = 0; k < r.n; ++k) EXPECT_TRUE(right.v[k] == r.v[k]);
+  }
+}
+
 }  // namespace
 }  // namespace epobvh

@@ -54,7 +54,7 @@ struct AxisBins {
   BinVector<typename C::Bin> axis[3];
 
   AxisBins(const C& cost, const typename C::Context& ctx, int bins) {
-    for (auto& a : axis) a.assign(std::size_t(bins), cost.empty_bin(ctx));
+    for (int a = 0; a < 3; ++a) axis[a].assign(std::size_t(bins), cost.empty_bin(ctx, a));
   }
   void merge(const C& cost, const typename C::Context& ctx, const AxisBins& o) {
     for (int a = 0; a < 3; ++a)
@@ -95,20 +95,20 @@ struct ScoredSides {
 // nodes have few of them, and scoring only those is what makes the search cheap there.
 template <SplitCost C, typename Take>
 void sweep_bins(const NodeInfo& node, const C& cost, const typename C::State& state,
-                const typename C::Context& ctx, const BinVector<typename C::Bin>& bins,
+                const typename C::Context& ctx, int axis, const BinVector<typename C::Bin>& bins,
                 Take&& take) {
   BinVector<int> used;
   for (int i = 0; i < int(bins.size()); ++i)
     if (bins[std::size_t(i)].count != 0) used.push_back(i);
   const std::size_t m = used.size();
   if (m < 2) return;
-  BinVector<typename C::Bin> suffix(m, cost.empty_bin(ctx));  // suffix[j]: bins used[j .. m)
+  BinVector<typename C::Bin> suffix(m, cost.empty_bin(ctx, axis));  // suffix[j]: bins used[j .. m)
   suffix[m - 1] = bins[std::size_t(used[m - 1])];
   for (std::size_t j = m - 1; j-- > 1;) {
     suffix[j] = suffix[j + 1];
     cost.merge(ctx, suffix[j], bins[std::size_t(used[j])]);
   }
-  typename C::Bin prefix = cost.empty_bin(ctx);
+  typename C::Bin prefix = cost.empty_bin(ctx, axis);
   for (std::size_t j = 1; j < m; ++j) {
     cost.merge(ctx, prefix, bins[std::size_t(used[j - 1])]);
     take(used[j], cost.split_cost(node, state, ctx, prefix, suffix[j]), prefix, suffix[j]);
@@ -145,7 +145,7 @@ struct BinnedSearch {
     std::optional<ScoredSides<C>> sides;
     for (int axis = 0; axis < 3; ++axis) {
       if (map.scale[axis] == 0.0f) continue;
-      sweep_bins(node, cost, state, ctx, b.axis[axis],
+      sweep_bins(node, cost, state, ctx, axis, b.axis[axis],
                  [&](int bin, double s, const typename C::Bin& l, const typename C::Bin& r) {
                    if (best && !(s < best->cost)) return;
                    best = Split{map, axis, bin, s, l.box, r.box, {}};

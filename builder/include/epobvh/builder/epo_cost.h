@@ -7,13 +7,18 @@
 // the node's own overlap (exact: F_P is its foreign list) plus the children's, estimated from area
 // histograms (epo_slabs.h):
 //   O_L ≈ est(F_P, B_L) + est(Q(R), B_L ∩ B_R),   O_R ≈ est(F_P, B_R) + est(Q(L), B_L ∩ B_R),
-// est(T, B) = Area(T) * prod_k (fraction of T's area in B's range on axis k). A_root and A_P are
+// est(T, B) = Area(T) * prod_k (fraction of T's area in B's range on axis k). The foreign surface
+// has histograms on all three axes; a side has one on the axis of its split only, where the
+// overlap B_L ∩ B_R is a thin slab and the spread matters most, and is taken as even over its box
+// on the other two (which keeps a bin a third of the size and its sums a third of the work).
+// A_root and A_P are
 // the predictor's normalisations (metrics/predictor.h), so alpha means the predictor's. The cost is
 // computed times A_root: with alpha = 0 it is SahCost's value to the bit (docs/builder.md).
 //
 // The per-node state is the foreign list: the triangles outside Q(n) with a piece of positive area
 // in B_n, and that area. A child's list is built exactly from its parent's plus the sibling's
-// triangles, so summing C_n * Area over the tree gives the exact EPO.
+// triangles, so summing C_n * Area over the nodes of at least `min_refs` references gives their
+// exact EPO.
 
 #include <array>
 #include <cstdint>
@@ -62,9 +67,17 @@ struct EpoContext {
   Slabs3 foreign;
 };
 
-// A bin: SahCost's, and the area histograms of the references in it.
+// A surface's area histogram on one axis of a node's box, and its area.
+struct Slabs1 {
+  std::array<double, kMaxSlabs> v{};
+  double area = 0;
+};
+
+// A bin: SahCost's, and the area histogram of the references in it on the bin's axis (-1: none,
+// a side of a spatial split).
 struct EpoBin : SahBin {
-  Slabs3 slabs;
+  int axis = -1;
+  Slabs1 slabs;
 };
 
 // One reference's area in the slabs it reaches: on axis k, v[k][0 .. n[k]) from slab s0[k].
@@ -87,6 +100,9 @@ struct EpoCost {
   double scale = 0;          // A_root / A_P: the EPO term's weight relative to the SAH term's
   bool depth_weight = true;  // w(|X|) depth-aware (else c_i |X|)
   int max_leaf = 4;
+  // Nodes of fewer references are split by the SAH term alone: they carry no foreign list and
+  // score no overlap (their estimates steer little and cost the most, being the most numerous).
+  std::size_t min_refs = 1;
   int bins = 32;            // the search's, which sizes the histograms
   bool unique_refs = true;  // one reference per triangle (no pre-splits, no spatial splits)
   const std::vector<Triangle>* triangles = nullptr;
@@ -94,7 +110,11 @@ struct EpoCost {
 
   State root_state(const NodeInfo&) const { return {}; }
   Context context(const NodeInfo& node, const State& s, int bins) const;
-  Bin empty_bin(const Context&) const { return {}; }
+  Bin empty_bin(const Context&, int axis) const {
+    Bin b;
+    b.axis = axis;
+    return b;
+  }
   Item measure(const Context& ctx, const Reference& r) const;
   void add(const Context& ctx, Bin& b, const Item& item) const;
   void merge(const Context& ctx, Bin& b, const Bin& o) const;

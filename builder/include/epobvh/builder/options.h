@@ -33,6 +33,9 @@ struct BuildOptions {
   // epo_weight depth|plain; auto (unset): depth with object splits only, plain with spatial splits
   // (docs/results.md: plain weights explode the SAH of object splits, pay with spatial ones).
   std::optional<bool> epo_depth_weight;
+  // epo_min_refs: nodes of fewer references are split by the SAH alone. 0 (auto): 32 with object
+  // splits, 1 (every node EPO-aware) with spatial splits (docs/builder.md).
+  int epo_min_refs = 0;
   int threads = 0;         // 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // of the rays: no builder is random
 };
@@ -40,6 +43,10 @@ struct BuildOptions {
 // The weight the `epo` builder uses: the option, or its default for the splitting chosen.
 inline bool uses_depth_weight(const BuildOptions& o) {
   return o.epo_depth_weight.value_or(!o.spatial_splits);
+}
+
+inline int resolved_epo_min_refs(const BuildOptions& o) {
+  return o.epo_min_refs > 0 ? o.epo_min_refs : o.spatial_splits ? 1 : 32;
 }
 
 }  // namespace epobvh

@@ -6,7 +6,9 @@
 //   Context  built once per node before its candidates are scored (what bins are measured against);
 //   Item     one reference measured once, then added to a bin on every axis;
 //   Bin      what a bin, a prefix or a suffix of bins accumulates; it extends SahBin, so every
-//            search can read a side's box and size, and it merges exactly (deterministic sums);
+//            search can read a side's box and size, and it merges exactly (deterministic sums).
+//            A bin belongs to the axis it was made for: what it holds about its references'
+//            spread may be along that axis only;
 //   Note     what the chosen split tells each child's State (the EPO cost: its estimated overlap).
 //
 // A split search (binned_search.h, spatial_search.h, sweep.h, median_split.h) enumerates the
@@ -49,11 +51,12 @@ concept SplitCost = std::copy_constructible<C> && std::movable<typename C::State
     requires(const C& cost, const NodeInfo& node, const typename C::State& state,
              const typename C::Context& ctx, typename C::Bin& bin, const typename C::Bin& side,
              const typename C::Item& item, const Reference& ref, const Children& children,
-             const std::optional<std::pair<typename C::Note, typename C::Note>>& notes, int slabs) {
+             const std::optional<std::pair<typename C::Note, typename C::Note>>& notes, int slabs,
+             int axis) {
   { cost.root_state(node) } -> std::same_as<typename C::State>;
   // `slabs` is the search's bin count for this node: a cost may size its histograms by it.
   { cost.context(node, state, slabs) } -> std::same_as<typename C::Context>;
-  { cost.empty_bin(ctx) } -> std::same_as<typename C::Bin>;
+  { cost.empty_bin(ctx, axis) } -> std::same_as<typename C::Bin>;
   { cost.measure(ctx, ref) } -> std::same_as<typename C::Item>;
   cost.add(ctx, bin, item);
   cost.merge(ctx, bin, side);
@@ -87,7 +90,7 @@ struct StatelessCost {
 
   State root_state(const NodeInfo&) const { return {}; }
   Context context(const NodeInfo&, const State&, int) const { return {}; }
-  Bin empty_bin(const Context&) const { return {}; }
+  Bin empty_bin(const Context&, int) const { return {}; }
   Item measure(const Context&, const Reference& r) const { return r.bounds; }
   void add(const Context&, Bin& b, const Item& box) const { b.add(box); }
   void merge(const Context&, Bin& b, const Bin& o) const { b.merge(o); }

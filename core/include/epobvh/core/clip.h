@@ -42,6 +42,9 @@ struct PolygonSplit {
   Polygon left, right;
 };
 PolygonSplit split(const Polygon& p, int axis, double pos);
+// The same into `left` and `right` (neither may be `p`) in one pass over p's corners: the same
+// corners, bit for bit, as clip_half on either side.
+void split(const Polygon& p, int axis, double pos, Polygon& left, Polygon& right);
 
 // Bounds of the piece of triangle t inside box b, then split at the plane: what Embree's
 // splitPrimitive and an SBVH reference split need. Both boxes lie inside b.

@@ -385,6 +385,41 @@ std::string build_option_keys() {
   return s;
 }
 
+namespace {
+
+// What makes a `matters` predicate true, for the message about an option that has no effect.
+std::string_view condition(const BuildOption& row) {
+  if (row.matters == spatial) return "spatial splits (--spatial-splits, or the sbvh builder)";
+  if (row.matters == presplitting) return "a pre-split budget (--presplit-budget > 0)";
+  return "other options";
+}
+
+}  // namespace
+
+std::string unused_reason(const BuildOption& row, std::string_view builder, const BuildOptions& o) {
+  if (row.config == ConfigTable::costs || row.builders.empty()) return "";
+  if (!row.used_by(builder))
+    return fmt::format("the {} builder does not use it (used by: {})", builder,
+                       row.builders_text());
+  if (row.matters && !row.matters(builder, o))
+    return fmt::format("it has no effect on the {} tree without {}", builder, condition(row));
+  return "";
+}
+
+std::vector<std::string> option_conflicts(std::string_view builder, const BuildOptions& o) {
+  // Pre-split pieces count against the cap before any spatial split is tried (docs/builder.md),
+  // so a cap at or below 1 + budget leaves the spatial splits no reference to add.
+  std::vector<std::string> v;
+  if (builder == "epo" && o.spatial_splits && o.presplit_budget > 0 && o.max_refs > 0 &&
+      o.max_refs <= 1 + o.presplit_budget)
+    v.push_back(fmt::format(
+        "--max-refs {} leaves no room for spatial splits: the --presplit-budget {} pieces "
+        "already make up to {} references per triangle (raise --max-refs above {}, or 0 for no "
+        "cap)",
+        o.max_refs, o.presplit_budget, 1 + o.presplit_budget, 1 + o.presplit_budget));
+  return v;
+}
+
 BuildOptions resolved(BuildOptions o) {
   o.epo_depth_weight = uses_depth_weight(o);
   return o;

@@ -15,6 +15,7 @@
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/option_table.h"
+#include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/error.h"
 #include "test_support.h"
 
@@ -341,6 +342,55 @@ TEST(OptionTableDocs, CliMdListsEveryOptionAndNoOther) {
     EXPECT_EQ(cells[3], row.builders_text()) << row.flag() << ": documented builders";
   }
   EXPECT_EQ(documented.size(), build_options().size());
+}
+
+// Hand-derived cases of each kind: read by the builder, not read, read only with spatial splits or
+// a pre-split budget, and the options that are never the builder's alone (costs, threads, seed).
+TEST(OptionUse, UnusedReasonNamesTheBuilderAndTheMissingCondition) {
+  BuildOptions plain, spatial;
+  spatial.spatial_splits = true;
+  EXPECT_EQ(unused_reason(option("bins"), "sah", plain), "");
+  EXPECT_EQ(unused_reason(option("spatial_splits"), "sah", plain),
+            "the sah builder does not use it (used by: epo)");
+  EXPECT_EQ(unused_reason(option("alpha"), "embree-high", plain),
+            "the embree-high builder does not use it (used by: epo)");
+  EXPECT_NE(unused_reason(option("spatial_price"), "epo", plain).find("without spatial splits"),
+            std::string::npos);
+  EXPECT_EQ(unused_reason(option("spatial_price"), "epo", spatial), "");
+  EXPECT_EQ(unused_reason(option("spatial_price"), "sbvh", plain), "");
+  BuildOptions presplit;
+  presplit.presplit_budget = 0.5;
+  EXPECT_NE(unused_reason(option("presplit_priority"), "epo", plain).find("pre-split budget"),
+            std::string::npos);
+  EXPECT_EQ(unused_reason(option("presplit_priority"), "epo", presplit), "");
+  for (const char* key : {"ct", "ci", "threads", "seed"})
+    EXPECT_EQ(unused_reason(option(key), "median", plain), "") << key;
+}
+
+// The warning is right: under the default cap, pre-splits of half the triangles leave the spatial
+// splits no reference, so the tree has exactly the references of the same build without spatial
+// splits' extra ones; a cap of 2 lets spatial splits add references.
+TEST(OptionUse, ACapThatRemovesTheSpatialBudgetIsReported) {
+  const std::vector<Triangle> tris = make_builtin({"tilted", 2000, 1});
+  BuildOptions o;
+  o.presplit_budget = 0.5;
+  o.epo_depth_weight = false;
+  const std::size_t presplit_only = build(tris, "epo", o).refs.size();
+  o.spatial_splits = true;
+  ASSERT_EQ(o.max_refs, 1.5);
+  const std::vector<std::string> warnings = option_conflicts("epo", o);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("--max-refs 1.5 leaves no room for spatial splits"),
+            std::string::npos);
+  EXPECT_NE(warnings[0].find("--presplit-budget 0.5"), std::string::npos);
+  EXPECT_LE(build(tris, "epo", o).refs.size(), presplit_only);
+
+  o.max_refs = 2;
+  EXPECT_TRUE(option_conflicts("epo", o).empty());
+  EXPECT_GT(build(tris, "epo", o).refs.size(), presplit_only);
+  o.spatial_splits = false;
+  o.max_refs = 1.5;
+  EXPECT_TRUE(option_conflicts("epo", o).empty());  // the cap binds spatial splits only
 }
 
 }  // namespace

@@ -99,6 +99,16 @@ std::string to_string(const OptionValue& v);
 // As a double: what check() compares with the range (a string is NaN).
 double to_number(const OptionValue& v);
 
+// Why `row`, given for `builder` with options `o`, leaves the tree as it would be without it: the
+// builder does not read it, or it matters only with another option (spatial_price without spatial
+// splits). Empty when the option has an effect, and always for the costs (the metrics use them
+// too) and for the options no builder reads (threads, seed: the command's).
+std::string unused_reason(const BuildOption& row, std::string_view builder, const BuildOptions& o);
+
+// Options that are each in effect but cancel another's effect: pre-splits that use up the spatial
+// splits' reference cap. One message per conflict, naming both options; empty when none.
+std::vector<std::string> option_conflicts(std::string_view builder, const BuildOptions& o);
+
 // The options with every `auto` choice replaced by what the builder makes of it: what the JSON,
 // the results and the tree descriptions report, since the tree depends on the outcome only.
 BuildOptions resolved(BuildOptions o);

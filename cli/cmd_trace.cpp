@@ -58,6 +58,10 @@ void add_trace_command(CLI::App& app) {
                        ->check(CLI::ExistingFile));
   cmd->add_option("--compare-builder", args->compare_builder,
                   "a second tree built now by this builder (instead of --compare)");
+  builds_with(*cmd, [args = args.get()] {
+    return args->compare_builder.empty() ? std::vector<std::string>{}
+                                         : std::vector{args->compare_builder};
+  });
   add_tree_options(*cmd, *args);
   add_ray_options(*cmd, args->rays);
   cmd->callback([args] {

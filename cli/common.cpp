@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -38,20 +40,71 @@ CLI::Validator value_check(const BuildOption& row) {
       "");
 }
 
+// The table's options of each command, and where the command finds the builders it gives them
+// to: what refuse_unused_options() compares.
+struct TreeOptionUse {
+  std::vector<std::pair<const CLI::Option*, const BuildOption*>> given;
+  const BuildOptions* values = nullptr;
+  std::vector<std::function<std::vector<std::string>()>> builders;
+};
+std::map<const CLI::App*, TreeOptionUse>& option_use() {
+  static std::map<const CLI::App*, TreeOptionUse> u;
+  return u;
+}
+
 void add_table_option(CLI::App& cmd, BuildOptions& o, const BuildOption& row) {
+  CLI::Option* opt = nullptr;
   if (row.kind == OptionKind::flag) {
-    cmd.add_flag_function(
+    opt = cmd.add_flag_function(
         row.flag(), [&o, &row](std::int64_t n) { row.set(o, n > 0); }, help_text(row));
-    return;
+  } else {
+    opt =
+        cmd.add_option_function<std::string>(
+               row.flag(), [&o, &row](const std::string& s) { row.set_text(o, s); }, help_text(row))
+            ->check(value_check(row))
+            ->type_name(row.value_name())
+            ->default_str(row.text(BuildOptions{}));
   }
-  cmd.add_option_function<std::string>(
-         row.flag(), [&o, &row](const std::string& s) { row.set_text(o, s); }, help_text(row))
-      ->check(value_check(row))
-      ->type_name(row.value_name())
-      ->default_str(row.text(BuildOptions{}));
+  TreeOptionUse& use = option_use()[&cmd];
+  use.given.emplace_back(opt, &row);
+  use.values = &o;
+}
+
+// Why the option changes none of the trees of `names` ("" when it changes one).
+std::string unused_by_all(const BuildOption& row, const std::vector<std::string>& names,
+                          const BuildOptions& o) {
+  if (names.empty())
+    return row.config == ConfigTable::costs || row.builders.empty()
+               ? ""
+               : "no tree is built: a tree read with --bvh keeps the options it was built with";
+  std::string first;
+  for (const std::string& name : names) {
+    const std::string why = unused_reason(row, name, o);
+    if (why.empty()) return "";
+    if (first.empty()) first = why;
+  }
+  if (names.size() == 1) return first;
+  return fmt::format("no tree of {} depends on it: {}", fmt::join(names, ", "), first);
 }
 
 }  // namespace
+
+void builds_with(const CLI::App& cmd, std::function<std::vector<std::string>()> names) {
+  option_use()[&cmd].builders.push_back(std::move(names));
+}
+
+void refuse_unused_options(const CLI::App& cmd) {
+  const auto it = option_use().find(&cmd);
+  if (it == option_use().end() || it->second.builders.empty()) return;
+  std::vector<std::string> names;
+  for (const auto& source : it->second.builders)
+    for (std::string& n : source()) names.push_back(std::move(n));
+  for (const auto& [opt, row] : it->second.given) {
+    if (opt->count() == 0) continue;
+    const std::string why = unused_by_all(*row, names, *it->second.values);
+    if (!why.empty()) throw row->error(row->text(*it->second.values), why);
+  }
+}
 
 void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* alpha) {
   for (const BuildOption& row : build_options()) {
@@ -76,6 +129,8 @@ CLI::Option* add_builder_option(CLI::App& cmd, std::string& name) {
     names.push_back(b.name);
     help += fmt::format("\n  {:14} {}", b.name, b.description);
   }
+  builds_with(cmd,
+              [&name] { return name.empty() ? std::vector<std::string>{} : std::vector{name}; });
   return cmd.add_option("--builder", name, help)->check(CLI::IsMember(names));
 }
 
@@ -88,8 +143,13 @@ namespace {
 
 // The options that name files, by command. Options live as long as their command, which is
 // the program's lifetime.
+struct Output {
+  const CLI::Option* option;
+  std::vector<std::string> entries;  // for a folder: what the command writes in it
+};
 struct Paths {
-  std::vector<const CLI::Option*> inputs, outputs;
+  std::vector<const CLI::Option*> inputs;
+  std::vector<Output> outputs;
 };
 std::map<const CLI::App*, Paths>& paths() {
   static std::map<const CLI::App*, Paths> p;
@@ -108,22 +168,45 @@ CLI::Option* input_path(const CLI::App& cmd, CLI::Option* opt) {
 }
 
 CLI::Option* output_path(const CLI::App& cmd, CLI::Option* opt) {
-  paths()[&cmd].outputs.push_back(opt);
+  paths()[&cmd].outputs.push_back({opt, {}});
   return opt;
 }
+
+CLI::Option* output_folder(const CLI::App& cmd, CLI::Option* opt,
+                           const std::vector<std::string>& entries) {
+  paths()[&cmd].outputs.push_back({opt, entries});
+  return opt;
+}
+
+namespace {
+
+// Whether writing `written` (a file, or a folder and all under it) can replace `input`.
+bool writes_over(const std::filesystem::path& written, const std::filesystem::path& input) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(input, ec)) return false;
+  const fs::path a = fs::weakly_canonical(input, ec), b = fs::weakly_canonical(written, ec);
+  return std::mismatch(b.begin(), b.end(), a.begin(), a.end()).first == b.end();
+}
+
+}  // namespace
 
 void refuse_writing_over_inputs(const CLI::App& cmd) {
   const auto it = paths().find(&cmd);
   if (it == paths().end()) return;
-  namespace fs = std::filesystem;
-  for (const CLI::Option* out : it->second.outputs)
+  for (const auto& [out, entries] : it->second.outputs)
     for (const std::string& o : values(out))
       for (const CLI::Option* in : it->second.inputs)
         for (const std::string& i : values(in)) {
-          std::error_code ec;
-          if (fs::exists(o, ec) && fs::exists(i, ec) && fs::equivalent(o, i, ec))
+          if (entries.empty() && writes_over(o, i))
             throw InputError(fmt::format("{} {}: that is the input {}; refusing to write over it",
                                          out->get_name(), o, in->get_name()));
+          for (const std::string& e : entries)
+            if (writes_over(std::filesystem::path(o) / e, i))
+              throw InputError(fmt::format(
+                  "{} {}: the command writes {} there, which holds the input {} {}; refusing to "
+                  "write over it",
+                  out->get_name(), o, e, in->get_name(), i));
         }
 }
 
@@ -178,6 +261,8 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
     throw InputError("give exactly one of --builder NAME and --bvh FILE");
   Tree t;
   if (!builder.empty()) {
+    for (const std::string& w : option_conflicts(builder, o))
+      fmt::print(stderr, "epobvh: warning: {}\n", w);
     Stage s("building " + builder);
     t.bvh = build(scene.triangles, builder, o);
     t.build_seconds = s.seconds();

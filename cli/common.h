@@ -7,10 +7,12 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <functional>
 #include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "epobvh/builder/options.h"
 #include "epobvh/core/bvh.h"
@@ -37,17 +39,30 @@ CLI::Option* add_scene_argument(CLI::App& cmd, std::string& spec);
 // runs, to write a file over one it reads (`build scene.obj -o scene.obj`).
 CLI::Option* input_path(const CLI::App& cmd, CLI::Option* opt);
 CLI::Option* output_path(const CLI::App& cmd, CLI::Option* opt);
+// An option naming a folder the command writes `entries` into (files, or folders it writes
+// anything under): no input may be one of them or lie under one.
+CLI::Option* output_folder(const CLI::App& cmd, CLI::Option* opt,
+                           const std::vector<std::string>& entries);
 // --json FILE: also write `what` (the command's report, rows, fits) as JSON.
 CLI::Option* add_json_output(CLI::App& cmd, std::string& path, const std::string& what);
 // Throws InputError where an output option names the same file as an input option of `cmd`.
 void refuse_writing_over_inputs(const CLI::App& cmd);
+
+// The builders `cmd` gives its build options to (none: it reads its tree with --bvh). An option
+// that changes none of their trees is refused before the command runs, naming the option and
+// the builder (`--builder sah --spatial-splits`): it would be ignored.
+void builds_with(const CLI::App& cmd, std::function<std::vector<std::string>()> names);
+void refuse_unused_options(const CLI::App& cmd);
 
 // A subcommand and the arguments its callback reads, kept alive as long as the command.
 template <typename Args>
 std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& parent, const std::string& name,
                                                         const std::string& help) {
   CLI::App* cmd = parent.add_subcommand(name, help);
-  cmd->parse_complete_callback([cmd] { refuse_writing_over_inputs(*cmd); });
+  cmd->parse_complete_callback([cmd] {
+    refuse_writing_over_inputs(*cmd);
+    refuse_unused_options(*cmd);
+  });
   return {cmd, std::make_shared<Args>()};
 }
 

@@ -102,5 +102,62 @@ TEST(CliOptions, AValueOfAnotherKindIsAUsageErrorNamingTheFlag) {
   EXPECT_NE(r.err.find("option --seed = -1: must be >= 0"), std::string::npos) << r.err;
 }
 
+// An option that changes no tree the command builds is refused before any work, naming the option,
+// its value and why; the same options where a builder reads them are accepted.
+TEST(CliOptions, AnOptionNoBuiltTreeUsesIsRefused) {
+  TempDir dir;
+  const std::string bvh = dir.file("t.bvh");
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"build", kRoom, "--builder", "sah", "--spatial-splits", "--presplit-budget", "2", "-o",
+        bvh},
+       "option --spatial-splits = true: the sah builder does not use it (used by: epo)"},
+      {{"build", kRoom, "--builder", "epo", "--spatial-price", "3", "-o", bvh},
+       "option --spatial-price = 3: it has no effect on the epo tree without spatial splits"},
+      {{"compare", kRoom, "--builders", "sah,median", "--alpha", "0.5"},
+       "option --alpha = 0.5: no tree of sah, median depends on it"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = run_cli(dir, c.args);
+    EXPECT_EQ(r.status, 2) << describe(r);
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("building"), std::string::npos) << r.err;  // refused before any work
+  }
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "sah", "-o", bvh}).status, 0);
+  const CliResult read = run_cli(dir, {"metrics", kRoom, "--bvh", bvh, "--max-leaf", "8"});
+  EXPECT_EQ(read.status, 2) << describe(read);
+  EXPECT_NE(read.err.find("option --max-leaf = 8: no tree is built"), std::string::npos)
+      << read.err;
+  for (const std::vector<std::string>& ok :
+       {std::vector<std::string>{"build", kRoom, "--builder", "sbvh", "--spatial-price", "3", "-o",
+                                 bvh},
+        {"metrics", kRoom, "--bvh", bvh, "--ct", "2", "--seed", "5"},
+        {"compare", kRoom, "--builders", "sah,epo", "--alpha", "0.5"}}) {
+    const CliResult r = run_cli(dir, ok);
+    EXPECT_EQ(r.status, 0) << describe(r);
+  }
+}
+
+TEST(CliOptions, ACapThatRemovesTheSpatialBudgetWarns) {
+  TempDir dir;
+  const std::string bvh = dir.file("t.bvh");
+  const std::vector<std::string> args = {
+      "build", kRoom, "--builder", "epo", "--spatial-splits", "--presplit-budget",
+      "0.5",   "-o",  bvh};
+  const CliResult capped = run_cli(dir, args);
+  ASSERT_EQ(capped.status, 0) << describe(capped);
+  EXPECT_NE(capped.err.find("epobvh: warning: --max-refs 1.5 leaves no room for spatial splits"),
+            std::string::npos)
+      << capped.err;
+  std::vector<std::string> roomy = args;
+  roomy.insert(roomy.end(), {"--max-refs", "2"});
+  const CliResult r = run_cli(dir, roomy);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace epobvh::test

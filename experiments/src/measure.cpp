@@ -58,15 +58,20 @@ bool matches(const RayFile& f, const Scene& scene, const std::vector<RaySetEntry
   return true;
 }
 
+// The saved rays when they are intact and the ones asked for; otherwise generated (and saved). A
+// file that does not read (truncated by an interrupted run, edited, of an older version) or holds
+// other rays is replaced, and `notes` says why.
 std::vector<RaySet> make_rays(const Scene& scene, const std::vector<RaySetEntry>& entries,
-                              const std::string& camera, const std::string& ray_dir) {
+                              const std::string& camera, const std::string& ray_dir,
+                              std::vector<std::string>& notes) {
   const std::string file = ray_dir.empty() ? "" : ray_dir + "/rays.bin";
   if (!file.empty() && std::filesystem::exists(file)) {
     try {
       RayFile f = read_rays(file);
       if (matches(f, scene, entries)) return std::move(f.sets);
-    } catch (const InputError&) {
-      // A truncated file from an interrupted run: generate the rays again.
+      notes.push_back(fmt::format("{}: other rays or another scene: generated again", file));
+    } catch (const InputError& e) {
+      notes.push_back(fmt::format("{}: generated again", e.what()));
     }
   }
   RayFile f;
@@ -99,6 +104,7 @@ struct SceneBench::Impl {
   std::vector<RaySet> rays;
   std::vector<EmbreeReference::Result> embree;  // Embree's answers per set, traced once
   double prepare_seconds = 0;
+  std::vector<std::string> notes;
 };
 
 SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
@@ -110,7 +116,7 @@ SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const 
   b.entries = rays;
   b.cost = cost;
   b.camera = camera;
-  b.rays = make_rays(b.scene, rays, camera, ray_dir);
+  b.rays = make_rays(b.scene, rays, camera, ray_dir, b.notes);
   const EmbreeReference embree(b.scene.triangles);
   for (const RaySet& set : b.rays) b.embree.push_back(embree.trace(set));
   b.prepare_seconds = since(start);
@@ -120,6 +126,7 @@ SceneBench::~SceneBench() = default;
 
 const Scene& SceneBench::scene() const { return impl_->scene; }
 double SceneBench::prepare_seconds() const { return impl_->prepare_seconds; }
+const std::vector<std::string>& SceneBench::notes() const { return impl_->notes; }
 
 TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
   const Impl& b = *impl_;

@@ -1,5 +1,5 @@
 // The ray file format of docs/traversal.md: a little-endian header, then each set's header and
-// its rays as raw 32-byte records (org, tmin, dir, tmax as float32).
+// its rays as raw 32-byte records (org, tmin, dir, tmax as float32), then a checksum of it all.
 #include <fmt/format.h>
 
 #include <bit>
@@ -9,6 +9,7 @@
 
 #include "epobvh/core/binary_reader.h"
 #include "epobvh/core/error.h"
+#include "epobvh/core/hash.h"
 #include "epobvh/metrics/rays.h"
 
 namespace epobvh {
@@ -19,7 +20,13 @@ static_assert(std::endian::native == std::endian::little,
 namespace {
 
 constexpr char kMagic[8] = {'E', 'P', 'O', 'R', 'A', 'Y', 'S', '\n'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
+
+std::uint64_t checksum(const char* p, std::size_t n) {
+  Fnv1a h;
+  h.bytes(p, n);
+  return h.h;
+}
 
 struct SetHeader {
   std::uint32_t kind, width, height, reserved;
@@ -60,17 +67,22 @@ RaySet read_set(BinaryReader& c) {
 void write_rays(const std::string& path, const RayFile& file) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError(fmt::format("{}: cannot open for writing", path));
+  Fnv1a sum;
+  auto put = [&](const void* p, std::size_t n) {
+    out.write(static_cast<const char*>(p), std::streamsize(n));
+    sum.bytes(p, n);
+  };
   const std::uint32_t sets = std::uint32_t(file.sets.size());
-  out.write(kMagic, sizeof kMagic);
-  out.write(reinterpret_cast<const char*>(&kVersion), 4);
-  out.write(reinterpret_cast<const char*>(&sets), 4);
-  out.write(reinterpret_cast<const char*>(&file.scene_fingerprint), 8);
+  put(kMagic, sizeof kMagic);
+  put(&kVersion, 4);
+  put(&sets, 4);
+  put(&file.scene_fingerprint, 8);
   for (const RaySet& s : file.sets) {
     const SetHeader h{std::uint32_t(s.kind), s.width, s.height, 0, s.seed, s.rays.size()};
-    out.write(reinterpret_cast<const char*>(&h), sizeof h);
-    out.write(reinterpret_cast<const char*>(s.rays.data()),
-              std::streamsize(s.rays.size() * sizeof(Ray)));
+    put(&h, sizeof h);
+    put(s.rays.data(), s.rays.size() * sizeof(Ray));
   }
+  out.write(reinterpret_cast<const char*>(&sum.h), 8);
   if (!out) throw InputError(fmt::format("{}: write failed", path));
 }
 
@@ -81,6 +93,10 @@ RayFile read_rays(const std::string& path) {
   if (std::memcmp(magic, kMagic, 8) != 0) c.fail(0, "not an epobvh ray file (bad magic)");
   std::uint32_t version = 0, sets = 0;
   c.bytes(&version, 4, "the version");
+  if (version == 1)
+    c.fail(8,
+           "ray file version 1 has no checksum, so a damaged file could not be told from a "
+           "good one: generate the rays again (--save-rays, or delete the experiment's rays/)");
   if (version != kVersion)
     c.fail(8,
            fmt::format("unsupported ray file version {} (this build reads {})", version, kVersion));
@@ -88,8 +104,13 @@ RayFile read_rays(const std::string& path) {
   RayFile f;
   c.bytes(&f.scene_fingerprint, 8, "the scene fingerprint");
   for (std::uint32_t i = 0; i < sets; ++i) f.sets.push_back(read_set(c));
+  // Checked last, so that a ray that is invalid in itself is named by its offset.
+  const std::size_t sum_at = c.pos();
+  const auto sum = c.get<std::uint64_t>("the checksum");
   if (c.remaining() != 0)
-    c.fail(c.pos(), fmt::format("{} trailing bytes after the last set", c.remaining()));
+    c.fail(c.pos(), fmt::format("{} trailing bytes after the checksum", c.remaining()));
+  if (sum != checksum(c.data().data(), sum_at))
+    c.fail(sum_at, "checksum mismatch: the file is damaged or was edited");
   return f;
 }
 

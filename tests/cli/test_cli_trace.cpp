@@ -4,6 +4,7 @@
 #define STBI_ONLY_PNG
 #include <stb/stb_image.h>
 
+#include <fstream>
 #include <memory>
 #include <set>
 
@@ -53,6 +54,26 @@ TEST(CliTrace, HeatmapWithoutPrimaryRaysIsRejected) {
                                     "--heatmap", dir.file("x.png")});
   EXPECT_EQ(r.status, 2) << describe(r);
   EXPECT_NE(r.err.find("--heatmap"), std::string::npos) << r.err;
+}
+
+// A saved ray file edited so that every ray stays valid is refused by its checksum, naming the file
+// and the byte, before any ray is traced.
+TEST(CliTrace, AnEditedRayFileIsRefused) {
+  TempDir dir;
+  const std::string rays = dir.file("rays.bin");
+  const CliResult saved = run_cli(
+      dir, {"trace", kRoom, "--builder", "sah", "--rays", "diffuse:100", "--save-rays", rays});
+  ASSERT_EQ(saved.status, 0) << describe(saved);
+  std::string bytes = read_text(rays);
+  ASSERT_EQ(bytes.size(), 24u + 32 + 100 * 32 + 8);
+  bytes[24 + 32 + 5 * 32 + 1] ^= 1;  // a low mantissa bit of ray 5's origin
+  std::ofstream(rays, std::ios::binary) << bytes;
+  const CliResult r = run_cli(dir, {"trace", kRoom, "--builder", "sah", "--ray-file", rays});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(
+      r.err.find(rays + ": byte " + std::to_string(24 + 32 + 100 * 32) + ": checksum mismatch"),
+      std::string::npos)
+      << r.err;
 }
 
 }  // namespace

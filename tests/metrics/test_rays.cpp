@@ -1,6 +1,7 @@
 // Ray sets: the spec parser, determinism, the area-uniform origin sampler (chi-square), the cosine
 // direction distribution, the camera and the ray file.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -208,6 +209,35 @@ TEST(RayFile, RoundTripsAndRejectsDamage) {
   const float q = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(nan.data() + 24 + 32 + 3 * 32 + 16, &q, 4);
   EXPECT_NE(rewrite(nan).find("byte 152"), std::string::npos) << rewrite(nan);
+}
+
+// An edit that leaves every ray valid (ray 3's origin moved) is caught by the checksum, at the
+// checksum's offset: the 24-byte header, two set headers and 100 + 12 rays.
+TEST(RayFile, ChecksumCatchesAnEditThatKeepsTheRaysValid) {
+  test::TempDir dir;
+  RayFile f;
+  f.sets.push_back(diffuse(two_triangles(), 100));
+  f.sets.push_back(generate_rays(two_triangles(), RaySetSpec{RayKind::primary, 12, 4, 3}, {}));
+  const std::string path = dir.file("rays.bin");
+  write_rays(path, f);
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const std::size_t sum_at = 24 + 2 * 32 + 112 * 32;
+  ASSERT_EQ(bytes.size(), sum_at + 8);
+  float x = 0;
+  std::memcpy(&x, bytes.data() + 24 + 32 + 3 * 32, 4);
+  x += 0.5f;
+  std::memcpy(bytes.data() + 24 + 32 + 3 * 32, &x, 4);
+  std::ofstream(path, std::ios::binary) << bytes;
+  const std::string msg = error_of([&] { read_rays(path); });
+  EXPECT_NE(msg.find(fmt::format("byte {}: checksum mismatch", sum_at)), std::string::npos) << msg;
+
+  // A file of version 1 (no checksum) is refused with the reason, not read unchecked.
+  const std::uint32_t one = 1;
+  std::memcpy(bytes.data() + 8, &one, 4);
+  std::ofstream(path, std::ios::binary) << bytes.substr(0, sum_at);
+  EXPECT_NE(error_of([&] { read_rays(path); }).find("version 1 has no checksum"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -59,6 +59,8 @@ class SceneBench {
 
   const Scene& scene() const;
   double prepare_seconds() const;  // generating (or loading) the rays, Embree's reference hits
+  // Why saved rays were not used ("OUT/rays/.../rays.bin: byte N: checksum mismatch ...").
+  const std::vector<std::string>& notes() const;
   TreeMeasurement measure(const Bvh& bvh) const;
   Heatmap heatmap(const Bvh& bvh, int width, int height) const;
 

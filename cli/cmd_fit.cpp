@@ -1,6 +1,8 @@
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
+#include <set>
 
 #include "commands.h"
 #include "common.h"
@@ -41,7 +43,8 @@ nlohmann::json to_json(const ModelFit& m) {
           {"loo",
            {{"rmse", num(m.loo_rmse)},
             {"mean_relative_error", num(m.loo_mean_relative_error)},
-            {"note", m.loo_note}}}};
+            {"note", m.loo_note}}},
+          {"iterations", m.iterations}};
 }
 
 nlohmann::json to_json(const FitResult& f) {
@@ -93,7 +96,10 @@ void add_fit_command(CLI::App& app) {
     o.with_intercept = !args->no_intercept;
     nlohmann::json fits = nlohmann::json::array();
     std::size_t fitted = 0;
+    std::set<std::string> scenes, ray_types;  // present, for the message when none is selected
     for (const FitGroup& g : read_fit_groups_csv(args->csv)) {
+      scenes.insert(g.scene);
+      ray_types.insert(g.rays);
       if ((!args->scene.empty() && g.scene != args->scene) ||
           (!args->rays.empty() && g.rays != args->rays))
         continue;
@@ -110,9 +116,10 @@ void add_fit_command(CLI::App& app) {
       }
     }
     if (fitted == 0)
-      throw InputError(fmt::format("{}: no rows for scene '{}' and rays '{}'", args->csv,
-                                   args->scene.empty() ? "*" : args->scene,
-                                   args->rays.empty() ? "*" : args->rays));
+      throw InputError(fmt::format(
+          "{}: no rows for scene '{}' and rays '{}' (scenes: {}; rays: {})", args->csv,
+          args->scene.empty() ? "*" : args->scene, args->rays.empty() ? "*" : args->rays,
+          fmt::join(scenes, ", "), fmt::join(ray_types, ", ")));
     if (!args->json.empty()) write_json(args->json, fits);
   });
 }

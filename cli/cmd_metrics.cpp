@@ -25,7 +25,8 @@ void print_report(const Scene& scene, const Tree& tree, const MetricsReport& r,
              r.epo.inner, r.epo.leaves, r.epo_seconds);
   fmt::print("predictor    p({}) = (1 - alpha) SAH + alpha EPO = {:.4f}\n", r.alpha, r.predictor);
   if (r.epo.worst.empty()) return;
-  fmt::print("worst nodes  (node, depth, kind, C_n, overlapped area, share of EPO)\n");
+  fmt::print(
+      "worst nodes  (node, depth, kind, C_n, overlapped area, contribution C_n area / A_P)\n");
   for (const EpoNode& n : r.epo.worst)
     fmt::print("  {:>9} {:>4} {:5} {:8.3f} {:12.6g} {:8.4f}\n", n.node, n.depth,
                n.leaf ? "leaf" : "inner", n.c_n, n.area, n.contribution);

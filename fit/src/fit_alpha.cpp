@@ -109,8 +109,8 @@ std::string preference(const FitResult& r) {
     return fmt::format("m = c0 + k*p: the intercept lowers AICc by {:.3g} (> 2); {}", r.delta_aicc,
                        loo);
   return fmt::format(
-      "m = k*p: AICc(c0 + k*p) - AICc(k*p) = {:+.3g}, the intercept needs < -2 to win; {}",
-      -r.delta_aicc, loo);
+      "m = k*p: ΔAICc = AICc(k*p) - AICc(c0 + k*p) = {:+.3g}, the intercept needs > 2 to win; {}",
+      r.delta_aicc, loo);
 }
 
 }  // namespace

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/option_table.h"
+#include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/measure.h"
 #include "epobvh/metrics/camera.h"
@@ -33,11 +35,16 @@ class Reader {
   Reader(std::string file, const toml::table& table, std::string where)
       : file_(std::move(file)), table_(table), where_(std::move(where)) {}
 
+  // "FILE:LINE: [[kind]] #N, key 'K'": where a message about the key points.
+  std::string at(const toml::node* node, std::string_view key) const {
+    const auto& src = node ? node->source() : table_.source();
+    return fmt::format("{}:{}: {}key '{}'", file_, src.begin.line,
+                       where_.empty() ? "" : where_ + ", ", key);
+  }
+
   [[noreturn]] void fail(const toml::node* node, std::string_view key,
                          std::string_view what) const {
-    const auto& src = node ? node->source() : table_.source();
-    throw InputError(fmt::format("{}:{}: {}key '{}': {}", file_, src.begin.line,
-                                 where_.empty() ? "" : where_ + ", ", key, what));
+    throw InputError(fmt::format("{}: {}", at(node, key), what));
   }
 
   const toml::node* get(std::string_view key) const { return table_.get(key); }
@@ -178,8 +185,15 @@ SceneEntry read_scene(const std::string& file, const toml::table& t, std::size_t
       r.fail(r.get("camera"), "camera", e.what());
     }
   }
+  s.origin = r.at(r.get("spec"), "spec");
   s.path = s.spec;
-  if (s.spec.rfind("builtin:", 0) != 0) {
+  if (s.spec.rfind("builtin:", 0) == 0) {
+    try {
+      parse_builtin_spec(s.spec);
+    } catch (const InputError& e) {
+      r.fail(r.get("spec"), "spec", e.what());
+    }
+  } else {
     const std::filesystem::path p(s.spec);
     s.path = p.is_absolute() ? s.spec : (std::filesystem::path(file).parent_path() / p).string();
   }
@@ -216,43 +230,78 @@ RaySetEntry read_rays(const std::string& file, const toml::table& t, std::size_t
   return e;
 }
 
+// The table's options that a [[builder]] table writes, in the order it writes them.
+std::vector<const BuildOption*> written_options(const Reader& r) {
+  std::vector<const BuildOption*> rows;
+  for (const BuildOption* row : options_of(ConfigTable::builder))
+    if (r.get(row->key)) rows.push_back(row);
+  auto position = [&](const BuildOption* row) {
+    const auto& b = r.get(row->key)->source().begin;
+    return std::make_pair(b.line, b.column);
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const BuildOption* a, const BuildOption* b) {
+    return position(a) < position(b);
+  });
+  return rows;
+}
+
+void check_builder_name(const Reader& r, const std::string& name) {
+  std::vector<std::string> names;
+  for (const BuilderInfo& b : builders()) names.push_back(b.name);
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    r.fail(r.get("name"), "name",
+           fmt::format("unknown builder '{}'; valid: {}", name, fmt::join(names, ", ")));
+}
+
+// An option that changes no tree of the grid would only multiply identical trees: an error.
+// One that changes some (spatial_price where spatial_splits is a list) is kept; the trees it
+// does not change are dropped as duplicates later.
+void refuse_unused(const Reader& r, const std::vector<const BuildOption*>& written,
+                   const std::vector<TreeSpec>& grid) {
+  for (const BuildOption* row : written) {
+    std::string why;
+    for (const TreeSpec& s : grid) {
+      why = unused_reason(*row, s.builder, s.options);
+      if (why.empty()) break;
+    }
+    if (!why.empty()) r.fail(r.get(row->key), row->key, why);
+  }
+}
+
 // Expands one [[builder]] table into its grid, checking every point's options.
 void read_builder(const std::string& file, const toml::table& t, std::size_t i,
-                  const CostConstants& cost, std::vector<TreeSpec>& trees) {
+                  const CostConstants& cost, std::vector<TreeSpec>& trees,
+                  std::vector<std::string>& warnings) {
   Reader r(file, t, where("builder", i));
   std::set<std::string_view> allowed = {"name"};
   for (const BuildOption* row : options_of(ConfigTable::builder)) allowed.insert(row->key);
   r.only(allowed);
   const std::string name = r.string("name", "", true);
-  bool known = false;
-  std::vector<std::string> names;
-  for (const BuilderInfo& b : builders()) {
-    names.push_back(b.name);
-    known = known || b.name == name;
-  }
-  if (!known)
-    r.fail(r.get("name"), "name",
-           fmt::format("unknown builder '{}'; valid: {}", name, fmt::join(names, ", ")));
+  check_builder_name(r, name);
 
   std::vector<TreeSpec> grid(1);
   grid[0].builder = name;
   grid[0].options.cost = cost;
-  grid[0].label = name;
+  const std::vector<const BuildOption*> written = written_options(r);
   for (const BuildOption* row : options_of(ConfigTable::builder)) {
     if (!r.get(row->key)) continue;
     std::vector<TreeSpec> next;
-    for (const TreeSpec& base : grid) {
+    for (const TreeSpec& base : grid)
       for (const OptionValue& v : r.axis(*row)) {
         TreeSpec s = base;
         row->set(s.options, v);
-        s.label += fmt::format(" {}={}", row->key, row->text(s.options));
         next.push_back(std::move(s));
       }
-    }
     grid = std::move(next);
   }
+  refuse_unused(r, written, grid);
   for (TreeSpec& s : grid) {
+    s.label = name;
+    for (const BuildOption* row : written)
+      s.label += fmt::format(" {}={}", row->key, row->text(s.options));
     r.check_at_key(s.options, fmt::format("tree '{}'", s.label));
+    for (const std::string& w : option_conflicts(name, s.options))
+      warnings.push_back(fmt::format("{}: tree '{}': {}", r.at(r.get("name"), "name"), s.label, w));
     trees.push_back(std::move(s));
   }
 }
@@ -284,14 +333,14 @@ HeatmapConfig read_heatmap(const std::string& file, const toml::table& t,
   for (const toml::node& e : *n->as_array()) {
     if (!e.is_string()) r.fail(&e, "trees", "must be a list of tree labels");
     const std::string label(e.as_string()->get());
-    const bool found = std::any_of(trees.begin(), trees.end(),
-                                   [&](const TreeSpec& s) { return s.label == label; });
-    if (!found)
+    const auto found = std::find_if(trees.begin(), trees.end(),
+                                    [&](const TreeSpec& s) { return same_label(s.label, label); });
+    if (found == trees.end())
       r.fail(&e, "trees",
              fmt::format("no tree labelled '{}' (labels are the builder name and the grid "
                          "parameters of its [[builder]] table, e.g. 'sah max_leaf=4')",
                          label));
-    h.trees.push_back(label);
+    h.trees.push_back(found->label);
   }
   return h;
 }
@@ -303,8 +352,31 @@ std::string TreeSpec::canonical() const {
   const BuildOptions o = resolved(options);
   std::string s = "builder=" + builder;
   for (const BuildOption* row : recorded_options())
-    s += fmt::format(";{}={}", row->key, row->text(o));
+    if (unused_reason(*row, builder, o).empty()) s += fmt::format(";{}={}", row->key, row->text(o));
   return s;
+}
+
+bool same_label(std::string_view a, std::string_view b) {
+  auto words = [](std::string_view l) {
+    std::vector<std::string> w;
+    std::istringstream in{std::string(l)};
+    for (std::string x; in >> x;) w.push_back(x);
+    if (!w.empty()) std::sort(w.begin() + 1, w.end());
+    return w;
+  };
+  return words(a) == words(b);
+}
+
+void check_scene_files(const ExperimentConfig& config) {
+  namespace fs = std::filesystem;
+  for (const SceneEntry& s : config.scenes) {
+    if (s.path.rfind("builtin:", 0) == 0) continue;
+    std::error_code ec;
+    if (!fs::exists(s.path, ec))
+      throw InputError(fmt::format("{}: {}: no such file", s.origin, s.path));
+    if (!fs::is_regular_file(s.path, ec))
+      throw InputError(fmt::format("{}: {}: not a regular file", s.origin, s.path));
+  }
 }
 
 const std::vector<std::string>& grid_parameters() {
@@ -372,10 +444,18 @@ ExperimentConfig parse_config_text(std::string_view text, const std::string& fil
   std::vector<TreeSpec> all;
   const auto builders_ = tables(top, "builder", true);
   for (std::size_t i = 0; i < builders_.size(); ++i)
-    read_builder(file, *builders_[i], i, c.cost, all);
-  std::set<std::string> seen;
-  for (TreeSpec& s : all)
-    if (seen.insert(s.canonical()).second) c.trees.push_back(std::move(s));
+    read_builder(file, *builders_[i], i, c.cost, all, c.warnings);
+  std::map<std::string, std::string> seen;  // canonical form -> the label kept
+  for (TreeSpec& s : all) {
+    const auto [it, fresh] = seen.try_emplace(s.canonical(), s.label);
+    if (fresh)
+      c.trees.push_back(std::move(s));
+    else if (it->second != s.label)
+      c.warnings.push_back(
+          fmt::format("{}: tree '{}' is the tree '{}' (the options that differ "
+                      "do not change it): measured once, as '{}'",
+                      file, s.label, it->second, it->second));
+  }
 
   if (const toml::table* t = subtable(top, "heatmap")) c.heatmap = read_heatmap(file, *t, c.trees);
   return c;

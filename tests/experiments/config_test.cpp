@@ -102,9 +102,9 @@ TEST(ExperimentConfig, ExpandsTheMatrix) {
   EXPECT_EQ(c.trees[4].options.cost.c_t, 2.0);  // the builders get the config's costs
   EXPECT_EQ(c.trees[6].options.bins, BuildOptions{}.bins);
   EXPECT_NE(c.trees[0].canonical(), c.trees[1].canonical());
-  // Every grid parameter is part of the canonical form that keys the cells.
-  for (const std::string& p : grid_parameters())
-    EXPECT_NE(c.trees[0].canonical().find(p + "="), std::string::npos) << p;
+  // The canonical form that keys the cells holds every option that shapes a sah tree (the
+  // builder's, the costs and the seed of the rays), and none that a sah tree ignores.
+  EXPECT_EQ(c.trees[0].canonical(), "builder=sah;max_leaf=1;min_leaf=1;bins=8;ct=2;ci=0.5;seed=1");
 
   EXPECT_EQ(c.heatmap.width, 32);
   ASSERT_EQ(c.heatmap.trees.size(), 2u);
@@ -187,6 +187,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "[[scene]]\nspec = \"builtin:room\"\ncamera = \"eye=1,2\"\n" + rays + sah, 3,
                 "camera"},
         BadCase{"negative cost", "[costs]\nct = -1\n" + scene + rays + sah, 2, "ct"},
+        BadCase{"built-in spec out of range",
+                "[[scene]]\nname = \"r\"\nspec = \"builtin:room?tris=50\"\n" + rays + sah, 3,
+                "spec"},
+        BadCase{"an option the builder does not read", scene + rays + sah + "alpha = [0.25, 0.5]\n",
+                8, "alpha"},
+        BadCase{"an option without effect on any tree of the grid",
+                scene + rays + "[[builder]]\nname = \"epo\"\nspatial_price = [1.0, 2.0]\n", 8,
+                "spatial_price"},
         BadCase{"heat map of an unknown tree",
                 scene + rays + sah + "[heatmap]\ntrees = [\"sweep\"]\n", 9, "trees"}));
 
@@ -257,6 +265,56 @@ TEST(ExperimentConfig, MissingFileNamesIt) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/x.toml"), std::string::npos);
   }
+}
+
+// The label lists the parameters as the table writes them; a heat map may name them in any order.
+TEST(ExperimentConfig, LabelFollowsTheTablesOrder) {
+  const ExperimentConfig c = parse_config_text(
+      scene + rays + sah +
+          "bins = 8\nmax_leaf = [2, 4]\n[heatmap]\ntrees = [\"sah max_leaf=4 bins=8\"]\n",
+      "order.toml");
+  ASSERT_EQ(c.trees.size(), 2u);
+  EXPECT_EQ(c.trees[0].label, "sah bins=8 max_leaf=2");
+  EXPECT_EQ(c.trees[1].label, "sah bins=8 max_leaf=4");
+  ASSERT_EQ(c.heatmap.trees.size(), 1u);
+  EXPECT_EQ(c.heatmap.trees[0], "sah bins=8 max_leaf=4");
+  EXPECT_TRUE(same_label("epo alpha=0.5 max_leaf=2", "epo max_leaf=2 alpha=0.5"));
+  EXPECT_FALSE(same_label("epo alpha=0.5 max_leaf=2", "sah max_leaf=2 alpha=0.5"));
+}
+
+// spatial_price changes the spatial trees only: of the 2 x 2 grid, the two object-split trees are
+// one tree, measured once under its first label.
+TEST(ExperimentConfig, TreesAnOptionDoesNotChangeAreMeasuredOnce) {
+  const ExperimentConfig c = parse_config_text(scene + rays +
+                                                   "[[builder]]\nname = \"epo\"\nspatial_splits = "
+                                                   "[false, true]\nspatial_price = [1.0, 2.0]\n",
+                                               "dup.toml");
+  std::vector<std::string> labels;
+  for (const TreeSpec& t : c.trees) labels.push_back(t.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"epo spatial_splits=false spatial_price=1",
+                                              "epo spatial_splits=true spatial_price=1",
+                                              "epo spatial_splits=true spatial_price=2"}));
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("dup.toml: tree 'epo spatial_splits=false spatial_price=2' is the "
+                               "tree 'epo spatial_splits=false spatial_price=1'"),
+            std::string::npos)
+      << c.warnings[0];
+}
+
+// With the default cap of 1.5 references per triangle a pre-split budget of 0.5 leaves the
+// spatial splits nothing: a warning naming both options and the table; a cap of 2 leaves 0.5.
+TEST(ExperimentConfig, ACapThatRemovesTheSpatialBudgetWarns) {
+  const std::string epo =
+      "[[builder]]\nname = \"epo\"\nspatial_splits = true\npresplit_budget = 0.5\n";
+  const ExperimentConfig c = parse_config_text(scene + rays + epo, "cap.toml");
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(
+      c.warnings[0].find("cap.toml:7: [[builder]] #1, key 'name': tree 'epo spatial_splits=true "
+                         "presplit_budget=0.5': --max-refs 1.5 leaves no room for spatial splits"),
+      std::string::npos)
+      << c.warnings[0];
+  EXPECT_TRUE(
+      parse_config_text(scene + rays + epo + "max_refs = 2.0\n", "cap.toml").warnings.empty());
 }
 
 }  // namespace

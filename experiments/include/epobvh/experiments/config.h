@@ -21,6 +21,9 @@ struct SceneEntry {
   std::string path;  // what load_scene receives: the resolved path, or the builtin spec
   LoadOptions load;
   std::string camera;  // of the primary rays and heat maps, in parse_camera()'s syntax; "": default
+  // "FILE:LINE: [[scene]] #N, key 'spec'": where the config names it, the prefix of any error
+  // about the scene found later (a missing file, one that does not load).
+  std::string origin;
 };
 
 struct RaySetEntry {
@@ -35,9 +38,12 @@ struct TreeSpec {
   std::string builder;
   BuildOptions options;  // options.cost is the config's; options.threads is the run's, not here
 
-  // "sah max_leaf=4 bins=32": the builder and the parameters its grid varies.
+  // "sah max_leaf=4 bins=32": the builder and the parameters its [[builder]] table writes, in the
+  // table's order.
   std::string label;
-  // Every parameter, including the defaults: what identifies the tree in a cell key.
+  // Every parameter that shapes the tree, including the defaults: what identifies the tree, and
+  // so its cell. Options the builder ignores with these options are left out, so trees that
+  // differ only in those are one tree.
   std::string canonical() const;
 };
 
@@ -56,6 +62,8 @@ struct ExperimentConfig {
   std::vector<RaySetEntry> rays;
   std::vector<TreeSpec> trees;  // the expanded grids in config order, duplicates removed
   HeatmapConfig heatmap;
+  // "FILE:LINE: ...: warning text": options that cancel each other, trees left out as duplicates.
+  std::vector<std::string> warnings;
 };
 
 // The parameters a [[builder]] table may vary: the table's options (option_table.h) but the costs
@@ -66,8 +74,17 @@ const std::vector<std::string>& grid_parameters();
 const std::vector<const BuildOption*>& recorded_options();
 
 // Throws InputError "FILE:LINE: key 'K': problem" for a syntax error, an unknown or missing key, a
-// wrong type, an unknown builder or ray type, or an option out of range.
+// wrong type, an unknown builder, ray type or built-in scene spec, an option out of range, or one
+// the builder does not use. Scene files are not opened here: check_scene_files() does that.
 ExperimentConfig parse_config(const std::string& path);
+// Throws InputError "FILE:LINE: [[scene]] #N, key 'spec': ..." for the first scene file that does
+// not exist or is no regular file, so that a run fails before its first cell, not at its scene.
+void check_scene_files(const ExperimentConfig& config);
+
+// Whether two tree labels name the same parameters, in any order ("sah bins=8 max_leaf=2" and
+// "sah max_leaf=2 bins=8").
+bool same_label(std::string_view a, std::string_view b);
+
 // The same for a config held in memory; `file` names it in messages and is the base of relative
 // scene paths.
 ExperimentConfig parse_config_text(std::string_view text, const std::string& file);

@@ -13,18 +13,25 @@ void add_run(CLI::App& parent) {
   struct Args {
     std::string config, out;
     BuildOptions options;  // only --threads: the trees' options are the config's
+    bool force = false;
   };
   auto [cmd, args] = add_command<Args>(
       parent, "run",
       "run every cell (scene x tree x ray set) of a TOML config; finished cells are kept "
       "and skipped by a re-run (docs/experiments.md)");
   add_input_file(*cmd, "CONFIG", args->config, "the experiment's TOML file");
-  cmd->add_option("--out", args->out, "results folder (default: out/<config name>)");
+  output_folder(*cmd,
+                cmd->add_option("--out", args->out, "results folder (default: out/<config name>)"),
+                experiment_outputs());
+  cmd->add_flag("--force", args->force,
+                "write into a folder that holds another experiment's results (or other files), "
+                "replacing its results.csv, results.json, config.toml and run.json");
   add_build_options(*cmd, args->options, {"threads"});
   cmd->callback([args] {
     const std::string out = args->out.empty() ? default_out_dir(args->config) : args->out;
     RunOptions o;
     o.threads = args->options.threads;
+    o.force = args->force;
     const RunSummary s = run_experiment(args->config, out, o);
     fmt::print("{} cells ({} computed, {} kept from earlier runs), {} rows in {:.1f} s\n", s.cells,
                s.computed, s.skipped, s.rows, s.seconds);

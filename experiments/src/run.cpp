@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/experiments/cells.h"
@@ -101,66 +102,227 @@ void write_run_info(const ExperimentConfig& config, const std::string& out_dir,
   write_file_atomically(out_dir + "/run.json", info.dump(1) + "\n");
 }
 
-}  // namespace
+// `inner` is `outer` or lies inside it.
+bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  std::error_code ec;
+  const auto a = std::filesystem::weakly_canonical(inner, ec),
+             b = std::filesystem::weakly_canonical(outer, ec);
+  const auto [ai, bi] = std::mismatch(a.begin(), a.end(), b.begin(), b.end());
+  return bi == b.end();
+}
 
-RunSummary run_experiment(const ExperimentConfig& config, const std::string& out_dir,
-                          const RunOptions& options) {
-  const auto start = Clock::now();
-  ThreadLimit limit(options.threads);
-  const CellStore store(out_dir);
-  std::filesystem::create_directories(out_dir + "/heatmaps");
-  if (std::filesystem::is_regular_file(config.file))
-    write_file_atomically(out_dir + "/config.toml", read_text(config.file));
-
-  RunSummary summary;
-  summary.cells = config.scenes.size() * config.trees.size();
-  std::vector<std::vector<bool>> missing(config.scenes.size());
-  for (std::size_t s = 0; s < config.scenes.size(); ++s)
-    for (const TreeSpec& t : config.trees) {
-      missing[s].push_back(!store.load(cell_key(config, config.scenes[s], t)));
-      summary.skipped += missing[s].back() ? 0 : 1;
-    }
-
-  Progress progress(options.progress, summary.cells, summary.skipped);
-  for (std::size_t s = 0; s < config.scenes.size(); ++s) {
-    if (std::find(missing[s].begin(), missing[s].end(), true) == missing[s].end()) continue;
-    const SceneEntry& entry = config.scenes[s];
-    const auto load_start = Clock::now();
-    Scene scene = load_scene(entry.path, entry.load);
-    const double load_seconds = since(load_start);
-    const SceneBench bench(std::move(scene), config.rays, config.cost, entry.camera,
-                           options.save_rays ? ray_dir(out_dir, config, entry) : "");
-    progress.note(fmt::format(
-        "{}: {} triangles, loaded in {:.2f} s, rays and Embree's hits in {:.2f} s", entry.name,
-        bench.scene().triangles.size(), load_seconds, bench.prepare_seconds()));
-    for (const std::string& w : bench.scene().report.warnings)
-      progress.note(fmt::format("{}: warning: {}", entry.name, w));
-    for (std::size_t t = 0; t < config.trees.size(); ++t) {
-      if (!missing[s][t]) continue;
-      const TreeSpec& tree = config.trees[t];
-      const auto cell_start = Clock::now();
-      store.store(cell_key(config, entry, tree),
-                  compute_cell(config, entry, tree, bench, out_dir, options.threads));
-      ++summary.computed;
-      progress.cell_done(entry.name + " / " + tree.label, since(cell_start));
+void refuse_writing_over_inputs(const ExperimentConfig& config, const std::string& out_dir) {
+  std::vector<std::pair<std::string, std::string>> inputs = {{config.file, "the config"}};
+  for (const SceneEntry& s : config.scenes)
+    if (s.path.rfind("builtin:", 0) != 0) inputs.emplace_back(s.path, s.origin);
+  for (const auto& [input, what] : inputs) {
+    std::error_code ec;
+    if (!std::filesystem::exists(input, ec)) continue;
+    for (const std::string& entry : experiment_outputs()) {
+      const std::filesystem::path written = std::filesystem::path(out_dir) / entry;
+      if (within(input, written))
+        throw InputError(
+            fmt::format("{}: {} is inside the results folder, where the run writes "
+                        "{}; refusing to write over it",
+                        what, input, written.string()));
     }
   }
+}
 
+std::string run_json_name(const std::string& out_dir) {
+  std::ifstream in(out_dir + "/run.json", std::ios::binary);
+  if (!in) return "";
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>()
+                                                                      : "";
+}
+
+// Another experiment's results, or files that are no experiment's, are never replaced silently.
+void refuse_other_experiment(const ExperimentConfig& config, const std::string& out_dir,
+                             bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(out_dir, ec)) return;
+  if (!fs::is_directory(out_dir, ec))
+    throw InputError(fmt::format("{}: not a folder (the results go into a folder)", out_dir));
+  if (force || fs::is_empty(out_dir, ec)) return;
+  const std::string name = run_json_name(out_dir);
+  if (name == config.name) return;
+  const std::string copy = out_dir + "/config.toml";
+  if (fs::is_regular_file(copy) && fs::is_regular_file(config.file) &&
+      read_text(copy) == read_text(config.file))
+    return;
+  const std::string held = !name.empty() ? fmt::format("the results of experiment '{}'", name)
+                           : fs::exists(copy, ec)
+                               ? "the results of another config (its config.toml differs)"
+                               : "files of no experiment (no run.json, no config.toml)";
+  throw InputError(fmt::format(
+      "{}: holds {}, not of experiment '{}' ({}); refusing to replace them: give another --out, "
+      "or --force to write over its results.csv, results.json, config.toml and run.json",
+      out_dir, held, config.name, config.file));
+}
+
+Scene load_entry(const SceneEntry& e) {
+  try {
+    return load_scene(e.path, e.load);
+  } catch (const InputError& x) {
+    if (e.origin.empty()) throw;
+    throw InputError(fmt::format("{}: {}", e.origin, x.what()));
+  }
+}
+
+bool is_builtin(const SceneEntry& e) { return e.path.rfind("builtin:", 0) == 0; }
+
+// What each scene holds, for the cell keys: a scene file's fingerprint is the recorded one while
+// the file is unchanged, else the file is loaded (so every scene that does not load fails here,
+// before any cell) and its fingerprint recorded.
+std::vector<std::string> scene_contents(const ExperimentConfig& config,
+                                        const SceneFingerprints& fingerprints) {
+  std::vector<std::string> contents;
+  for (const SceneEntry& e : config.scenes) {
+    if (is_builtin(e)) {
+      contents.push_back(builtin_content());
+      continue;
+    }
+    std::optional<std::uint64_t> fp = fingerprints.recorded(e);
+    if (!fp) {
+      const std::string stamp = fingerprints.stamp(e);
+      fp = fingerprint(load_entry(e).triangles);
+      fingerprints.record(e, stamp, *fp);
+    }
+    contents.push_back(fingerprint_content(*fp));
+  }
+  return contents;
+}
+
+struct Matrix {
+  const ExperimentConfig& config;
+  const CellStore& store;
+  std::vector<std::string> contents;       // per scene
+  std::vector<std::vector<bool>> missing;  // per scene and tree
+
+  std::string key(std::size_t s, std::size_t t) const {
+    return cell_key(config, config.scenes[s], contents[s], config.trees[t]);
+  }
+  std::size_t find_missing(std::size_t s) {
+    missing[s].assign(config.trees.size(), false);
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < config.trees.size(); ++t)
+      n += (missing[s][t] = !store.load(key(s, t)));
+    return n;
+  }
+};
+
+// Computes the missing cells of scene s. The scene is loaded now in any case, so its fingerprint
+// is verified: a file edited without changing its recorded stamp gets new keys here.
+void run_scene(Matrix& m, std::size_t s, const SceneFingerprints& fingerprints,
+               const std::string& out_dir, const RunOptions& options, Progress& progress,
+               RunSummary& summary) {
+  const ExperimentConfig& config = m.config;
+  const SceneEntry& entry = config.scenes[s];
+  const std::string stamp = is_builtin(entry) ? "" : fingerprints.stamp(entry);
+  const auto load_start = Clock::now();
+  Scene scene = load_entry(entry);
+  const double load_seconds = since(load_start);
+  if (!is_builtin(entry)) {
+    const std::uint64_t fp = fingerprint(scene.triangles);
+    if (fingerprint_content(fp) != m.contents[s]) {
+      progress.note(
+          fmt::format("{}: {} changed since its fingerprint was recorded: every cell "
+                      "of the scene is computed again",
+                      entry.name, entry.path));
+      fingerprints.record(entry, stamp, fp);
+      m.contents[s] = fingerprint_content(fp);
+      const auto was = std::count(m.missing[s].begin(), m.missing[s].end(), true);
+      summary.skipped = summary.skipped + was - m.find_missing(s);
+    }
+  }
+  const SceneBench bench(std::move(scene), config.rays, config.cost, entry.camera,
+                         options.save_rays ? ray_dir(out_dir, config, entry) : "");
+  progress.note(fmt::format(
+      "{}: {} triangles, loaded in {:.2f} s, rays and Embree's hits in {:.2f} s", entry.name,
+      bench.scene().triangles.size(), load_seconds, bench.prepare_seconds()));
+  for (const std::string& w : bench.scene().report.warnings)
+    progress.note(fmt::format("{}: warning: {}", entry.name, w));
+  for (const std::string& n : bench.notes()) progress.note(fmt::format("{}: {}", entry.name, n));
+  for (std::size_t t = 0; t < config.trees.size(); ++t) {
+    if (!m.missing[s][t]) continue;
+    const TreeSpec& tree = config.trees[t];
+    const auto cell_start = Clock::now();
+    m.store.store(m.key(s, t), compute_cell(config, entry, tree, bench, out_dir, options.threads));
+    ++summary.computed;
+    progress.cell_done(entry.name + " / " + tree.label, since(cell_start));
+  }
+}
+
+void write_results(const Matrix& m, const std::string& out_dir, RunSummary& summary,
+                   nlohmann::ordered_json& heatmaps) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  nlohmann::ordered_json heatmaps = nlohmann::ordered_json::array();
-  for (const SceneEntry& entry : config.scenes)
-    for (const TreeSpec& tree : config.trees) {
-      const auto cell = store.load(cell_key(config, entry, tree));
+  for (std::size_t s = 0; s < m.config.scenes.size(); ++s)
+    for (std::size_t t = 0; t < m.config.trees.size(); ++t) {
+      const auto cell = m.store.load(m.key(s, t));
       for (const auto& row : cell->at("rows")) rows.push_back(row);
       if (cell->contains("heatmap"))
-        heatmaps.push_back(
-            {{"scene", entry.name}, {"tree", tree.label}, {"file", cell->at("heatmap")}});
+        heatmaps.push_back({{"scene", m.config.scenes[s].name},
+                            {"tree", m.config.trees[t].label},
+                            {"file", cell->at("heatmap")}});
     }
   summary.rows = rows.size();
   summary.results_csv = out_dir + "/results.csv";
   summary.results_json = out_dir + "/results.json";
   write_results_csv(summary.results_csv, rows);
   write_results_json(summary.results_json, rows);
+}
+
+// Everything that can be wrong with the config or the folder, before anything is written.
+void check_before_writing(const ExperimentConfig& config, const std::string& out_dir,
+                          const RunOptions& options) {
+  check_scene_files(config);
+  refuse_writing_over_inputs(config, out_dir);
+  refuse_other_experiment(config, out_dir, options.force);
+}
+
+}  // namespace
+
+const std::vector<std::string>& experiment_outputs() {
+  static const std::vector<std::string> v = {"config.toml", "results.csv", "results.json",
+                                             "run.json",    "cells",       "rays",
+                                             "heatmaps",    "scenes"};
+  return v;
+}
+
+RunSummary run_experiment(const ExperimentConfig& config, const std::string& out_dir,
+                          const RunOptions& options) {
+  const auto start = Clock::now();
+  check_before_writing(config, out_dir, options);
+  ThreadLimit limit(options.threads);
+  const CellStore store(out_dir);
+  const SceneFingerprints fingerprints(out_dir);
+  std::filesystem::create_directories(out_dir + "/heatmaps");
+  std::error_code ec;
+  const std::string copy = out_dir + "/config.toml";
+  if (std::filesystem::is_regular_file(config.file) &&
+      !std::filesystem::equivalent(config.file, copy, ec))
+    write_file_atomically(copy, read_text(config.file));
+
+  RunSummary summary;
+  summary.cells = config.scenes.size() * config.trees.size();
+  // Written now as well, so that a run stopped before its end is still known as this experiment.
+  if (!std::filesystem::exists(out_dir + "/run.json"))
+    write_run_info(config, out_dir, summary, nlohmann::ordered_json::array(), options.threads);
+  Matrix m{config, store, scene_contents(config, fingerprints), {}};
+  m.missing.resize(config.scenes.size());
+  for (std::size_t s = 0; s < config.scenes.size(); ++s)
+    summary.skipped += config.trees.size() - m.find_missing(s);
+
+  Progress progress(options.progress, summary.cells, summary.skipped);
+  for (const std::string& w : config.warnings) progress.note("warning: " + w);
+  for (std::size_t s = 0; s < config.scenes.size(); ++s)
+    if (std::find(m.missing[s].begin(), m.missing[s].end(), true) != m.missing[s].end())
+      run_scene(m, s, fingerprints, out_dir, options, progress, summary);
+
+  nlohmann::ordered_json heatmaps = nlohmann::ordered_json::array();
+  write_results(m, out_dir, summary, heatmaps);
   progress.finish();
   summary.seconds = since(start);
   write_run_info(config, out_dir, summary, heatmaps, options.threads);

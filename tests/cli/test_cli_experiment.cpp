@@ -2,6 +2,7 @@
 // re-run keeps every finished cell, and the fit the CLI prints is the library's fit of the rows
 // the run wrote.
 
+#include <filesystem>
 #include <fstream>
 
 #include "cli_run.h"
@@ -56,6 +57,7 @@ TEST(CliExperiment, ReRunKeepsEveryCellAndFitMatchesTheLibrary) {
   EXPECT_EQ(j[0]["fit"]["rows"], 10);
   EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["alpha"].get<double>(), want.proportional.alpha);
   EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["k"].get<double>(), want.proportional.k);
+  EXPECT_EQ(j[0]["fit"]["proportional"]["iterations"], want.proportional.iterations);
 }
 
 TEST(CliExperiment, BadConfigAndMissingRowsAreNamed) {
@@ -71,6 +73,42 @@ TEST(CliExperiment, BadConfigAndMissingRowsAreNamed) {
   const CliResult none = run_cli(dir, {"fit", csv, "--scene", "hall"});
   EXPECT_EQ(none.status, 2) << describe(none);
   EXPECT_NE(none.err.find("r.csv"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("(scenes: room; rays: diffuse)"), std::string::npos) << none.err;
+}
+
+// --out is a folder the run writes into: a CONFIG where it writes its copy is refused before the
+// run, and the file is left as it was.
+TEST(CliExperiment, OutOverTheConfigIsRefused) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("out"));
+  const std::string config = dir.file("out/config.toml");
+  std::ofstream(config) << kConfig;
+  const CliResult r = run_cli(dir, {"experiment", "run", config, "--out", dir.file("out")});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("--out " + dir.file("out") +
+                       ": the command writes config.toml there, "
+                       "which holds the input CONFIG"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(read_text(config), kConfig);
+}
+
+TEST(CliExperiment, AnotherExperimentsFolderNeedsForce) {
+  TempDir dir;
+  const std::string first = write_config(dir), out = dir.file("out");
+  ASSERT_EQ(run_cli(dir, {"experiment", "run", first, "--out", out}).status, 0);
+  const std::string csv = read_text(out + "/results.csv");
+  const std::string second = dir.file("other.toml");
+  std::ofstream(second) << kConfig << "\n[[builder]]\nname = \"sweep\"\n";
+  const CliResult refused = run_cli(dir, {"experiment", "run", second, "--out", out});
+  EXPECT_EQ(refused.status, 2) << describe(refused);
+  EXPECT_NE(refused.err.find("holds the results of experiment 'tiny', not of experiment 'other'"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(read_text(out + "/results.csv"), csv);
+  const CliResult forced = run_cli(dir, {"experiment", "run", second, "--out", out, "--force"});
+  EXPECT_EQ(forced.status, 0) << describe(forced);
+  EXPECT_NE(read_json(out + "/run.json")["name"], "tiny");
 }
 
 }  // namespace

@@ -160,5 +160,23 @@ TEST(CliMetrics, SameBitsForOneAndTwoThreads) {
   EXPECT_EQ(dumps[0], dumps[1]);
 }
 
+// docs/metrics.md: a .bvh file whose child box leaves its parent's is refused by `metrics --bvh`
+// (its traversal would miss triangles), while `info`, given no scene, reads it.
+TEST(CliMetrics, ATreeWhoseChildLeavesItsParentIsRefusedButInfoReadsIt) {
+  TempDir dir;
+  const std::string good = dir.file("good.bvh"), bad = dir.file("bad.bvh");
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "sah", "-o", good}).status, 0);
+  BvhFile f = read_bvh(good);
+  ASSERT_EQ(f.bvh.nodes[0].count, 0u);
+  const std::uint32_t child = f.bvh.nodes[0].index;
+  f.bvh.nodes[child].bounds.hi.x = f.bvh.nodes[0].bounds.hi.x + 10;
+  write_bvh(bad, f);
+  const CliResult m = run_cli(dir, {"metrics", kRoom, "--bvh", bad});
+  EXPECT_EQ(m.status, 2) << describe(m);
+  EXPECT_NE(m.err.find(bad + ": invalid tree"), std::string::npos) << m.err;
+  const CliResult info = run_cli(dir, {"info", bad});
+  EXPECT_EQ(info.status, 0) << describe(info);
+}
+
 }  // namespace
 }  // namespace epobvh::test

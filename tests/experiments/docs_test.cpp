@@ -1,14 +1,16 @@
 // docs/experiments.md against the code: the grid keys and the results columns it lists are the
-// option table's and result_columns(), in their order.
+// option table's and result_columns(), in their order, and its header line is a run's.
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "epobvh/experiments/config.h"
 #include "epobvh/experiments/results.h"
+#include "epobvh/experiments/run.h"
 #include "test_support.h"
 
 namespace epobvh {
@@ -66,6 +68,27 @@ TEST(ExperimentDocs, ResultsColumnsAreTheCodes) {
       columns.push_back(w);
   }
   EXPECT_EQ(columns, result_columns());
+}
+
+// The header line the doc shows is the first line of a real run's results.csv.
+TEST(ExperimentDocs, CsvHeaderIsARunsHeader) {
+  const std::string doc = experiments_md();
+  const std::size_t at = doc.find("The CSV has this header line");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t open = doc.find("```\n", at);
+  ASSERT_NE(open, std::string::npos);
+  const std::string documented = doc.substr(open + 4, doc.find('\n', open + 4) - open - 4);
+
+  test::TempDir dir;
+  const ExperimentConfig c = parse_config_text(
+      "[[scene]]\nspec = \"builtin:room?tris=200\"\n[[rays]]\ntype = \"ao\"\ncount = 10\n"
+      "[[builder]]\nname = \"median\"\n",
+      dir.file("h.toml"));
+  const RunSummary s = run_experiment(c, dir.file("out"), {.threads = 1, .progress = nullptr});
+  std::ifstream in(s.results_csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(documented, header);
 }
 
 }  // namespace

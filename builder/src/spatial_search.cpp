@@ -38,15 +38,53 @@ SpatialBins empty_bins(const SpatialBins& grid, int bins) {
 }
 
 // The bounds of a piece, rounded outward to float and kept inside the reference box.
-Boxf piece_bounds(const Polygon& p, const Boxf& box) {
-  return intersect(round_outward(p.bounds()), box);
+Boxf piece_bounds(const Boxd& piece, const Boxf& box) {
+  return intersect(round_outward(piece), box);
 }
 
-// Chops each reference at the bin planes it crosses: the piece inside the reference box is split
-// plane after plane, so a reference crossing k planes costs one clip and 2k half-plane clips.
+// The bounds of the pieces of a convex polygon p between the planes of bins b0 .. b1 on `axis`:
+// a piece's extreme points are p's corners inside its slab and the points where p's edges cross
+// its two planes. So each corner is placed once and each edge meets the planes it crosses, which
+// is O(corners + planes) where splitting p plane after plane is O(corners * planes). A corner
+// on a plane belongs to both slabs; `piece[b - b0]` receives slab b's bounds.
+void slab_bounds(const Polygon& p, const SpatialBins& grid, int axis, int b0, int b1, Boxd* piece) {
+  // The slab of x among b0 .. b1: the division's guess, corrected by comparing with the planes
+  // themselves (the division can round across one); and whether x lies on the slab's low plane.
+  auto slab = [&](double x, bool& on_plane) {
+    const double u = (x - double(grid.lo)) / double(grid.width);
+    int b = int(std::clamp(u, double(b0), double(b1)));
+    while (b > b0 && x < double(grid.plane(b))) --b;
+    while (b < b1 && x >= double(grid.plane(b + 1))) ++b;
+    on_plane = b > b0 && x == double(grid.plane(b));
+    return b;
+  };
+  int s[std::tuple_size_v<decltype(Polygon::v)>];
+  for (int i = 0; i < p.n; ++i) {
+    bool on = false;
+    s[i] = slab(p.v[i][axis], on);
+    piece[s[i] - b0].extend(p.v[i]);
+    if (on) piece[s[i] - 1 - b0].extend(p.v[i]);
+  }
+  for (int i = 0; i < p.n; ++i) {
+    const int j = i + 1 == p.n ? 0 : i + 1;
+    if (s[i] == s[j]) continue;
+    const Vec3d &a = s[i] < s[j] ? p.v[i] : p.v[j], &c = s[i] < s[j] ? p.v[j] : p.v[i];
+    for (int b = std::min(s[i], s[j]) + 1; b <= std::max(s[i], s[j]); ++b) {
+      const double plane = grid.plane(b), da = a[axis] - plane, dc = c[axis] - plane;
+      if (!(da < 0 && dc > 0)) continue;  // a corner on the plane is placed already
+      Vec3d x = a + (c - a) * (da / (da - dc));
+      x[axis] = plane;
+      piece[b - 1 - b0].extend(x);
+      piece[b - b0].extend(x);
+    }
+  }
+}
+
+// Chops each reference at the bin planes it crosses: the piece of its triangle inside the
+// reference box (one clip), then that piece's bounds in each slab.
 void bin_pieces(std::span<const Reference> refs, const std::vector<Triangle>& tris, int axis,
                 int bins, SpatialBins& out) {
-  Polygon left, rest[2];  // the part right of the last plane, alternating between two buffers
+  std::vector<Boxd> piece(static_cast<std::size_t>(bins));
   for (const Reference& r : refs) {
     const int b0 = bin_of(out, bins, r.bounds.lo[axis]), b1 = bin_of(out, bins, r.bounds.hi[axis]);
     ++out.enter[std::size_t(b0)];
@@ -56,18 +94,15 @@ void bin_pieces(std::span<const Reference> refs, const std::vector<Triangle>& tr
       continue;
     }
     const Triangle& t = tris[r.tri];
-    int c = 0;
-    rest[c] = r.bounds.contains(t.bounds()) ? to_polygon(t) : clip(t, Boxd(r.bounds));
-    for (int b = b0; b < b1; ++b, c = 1 - c) {
-      const float plane = out.plane(b + 1);
-      split(rest[c], axis, plane, left, rest[1 - c]);
-      Boxf lb = piece_bounds(left, r.bounds);
-      lb.hi[axis] = std::min(lb.hi[axis], plane);
-      out.bounds[std::size_t(b)].extend(lb);
+    const Polygon p = r.bounds.contains(t.bounds()) ? to_polygon(t) : clip(t, Boxd(r.bounds));
+    std::fill_n(piece.begin(), b1 - b0 + 1, Boxd{});
+    slab_bounds(p, out, axis, b0, b1, piece.data());
+    for (int b = b0; b <= b1; ++b) {
+      Boxf box = piece_bounds(piece[std::size_t(b - b0)], r.bounds);
+      if (b > b0) box.lo[axis] = std::max(box.lo[axis], out.plane(b));
+      if (b < b1) box.hi[axis] = std::min(box.hi[axis], out.plane(b + 1));
+      out.bounds[std::size_t(b)].extend(box);
     }
-    Boxf last = piece_bounds(rest[c], r.bounds);
-    last.lo[axis] = std::max(last.lo[axis], out.plane(b1));
-    out.bounds[std::size_t(b1)].extend(last);
   }
 }
 

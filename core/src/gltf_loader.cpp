@@ -8,6 +8,7 @@
 
 #include <array>
 #include <assimp/Importer.hpp>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -95,9 +96,42 @@ class Flattener {
   std::uint64_t skipped_ = 0;
 };
 
+std::uint32_t le32(const std::string& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int k = 3; k >= 0; --k) v = (v << 8) | std::uint8_t(b[at + std::size_t(k)]);
+  return v;
+}
+
+// The GLB container (glTF 2.0 spec, "Binary glTF Layout"): the 12-byte header's length must be
+// the file's, and the chunks must tile the rest. assimp trusts the header's length, so a wrong
+// one is caught here, naming the byte.
+void check_glb_container(const SourceFile& src) {
+  const std::string& b = src.bytes;
+  const std::string no = "cannot read it as glTF: ";
+  if (b.size() < 12)
+    src.fail_byte(0, no + fmt::format("a GLB file starts with a 12-byte header, the file has {} "
+                                      "bytes",
+                                      b.size()));
+  if (le32(b, 4) != 2)
+    src.fail_byte(4, no + fmt::format("GLB version {} (only 2 is read)", le32(b, 4)));
+  if (le32(b, 8) != b.size())
+    src.fail_byte(8, no + fmt::format("the GLB header gives a length of {} bytes, the file has {}",
+                                      le32(b, 8), b.size()));
+  for (std::size_t at = 12; at < b.size();) {
+    if (b.size() - at < 8) src.fail_byte(at, no + "the file ends inside a GLB chunk header");
+    const std::uint64_t length = le32(b, at);
+    if (length > b.size() - at - 8)
+      src.fail_byte(at, no + fmt::format("a GLB chunk of {} bytes runs past the end of the file "
+                                         "({} bytes left)",
+                                         length, b.size() - at - 8));
+    at += 8 + length;
+  }
+}
+
 }  // namespace
 
 void load_gltf(const SourceFile& src, TriangleCollector& out) {
+  if (src.bytes.starts_with("glTF")) check_glb_container(src);
   Assimp::Importer importer;
   const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
   // From memory only when we had to decompress: then external buffers cannot be found, which the

@@ -59,33 +59,54 @@ class ObjParser {
     for (int k = 0; k < 3; ++k) {
       const std::string_view tok = next_token(rest);
       if (tok.empty()) src_.fail_line(line_, "'v' needs three coordinates");
-      const auto value = parse_number<float>(tok);
+      NumberError why = NumberError::none;
+      const auto value = parse_number<float>(tok, &why);
+      if (why == NumberError::range)
+        src_.fail_line(line_, fmt::format("number '{}' in 'v' is out of float range", tok));
       if (!value) src_.fail_line(line_, fmt::format("bad number '{}' in 'v'", tok));
       p[k] = *value;
     }
     positions_.push_back(p);  // a fourth value (w) or vertex colours are ignored
   }
 
-  // One corner "a", "a/b", "a//c" or "a/b/c"; only the position index a is used.
+  // One corner "a", "a/b", "a//c" or "a/b/c"; only the position index a is used. The rule: at
+  // most three '/'-separated fields, each an integer, and only the middle one may be empty
+  // ("a//c"), so "1/" and "1//" are both bad.
   std::int64_t corner(std::string_view tok) const {
-    const std::size_t slash = tok.find('/');
-    const std::string_view rest = slash == std::string_view::npos ? "" : tok.substr(slash + 1);
-    const std::size_t slash2 = rest.find('/');
-    const std::string_view vt = rest.substr(0, slash2);
-    const std::string_view vn = slash2 == std::string_view::npos ? "" : rest.substr(slash2 + 1);
-    const auto index = parse_number<std::int64_t>(tok.substr(0, slash));
-    const bool ok = index && (vt.empty() || parse_number<std::int64_t>(vt)) &&
-                    (vn.empty() || parse_number<std::int64_t>(vn)) &&
-                    !(slash2 != std::string_view::npos && vn.empty());
-    if (!ok) src_.fail_line(line_, fmt::format("bad face corner '{}'", tok));
-    if (*index == 0) src_.fail_line(line_, "vertex index 0 (OBJ indices start at 1)");
-    if (*index > 0) return *index - 1;
+    std::string_view fields[3];
+    std::size_t n = 0;
+    for (std::string_view rest = tok;; ++n) {
+      const std::size_t slash = rest.find('/');
+      if (n == 3) bad_corner(tok);
+      fields[n] = rest.substr(0, slash);
+      if (slash == std::string_view::npos) break;
+      rest.remove_prefix(slash + 1);
+    }
+    for (std::size_t k = 0; k <= n; ++k) {
+      const bool may_be_empty = k == 1 && n == 2;
+      if (fields[k].empty() ? !may_be_empty : !parse_number<std::int64_t>(fields[k]))
+        bad_corner(tok);
+    }
+    return position_index(*parse_number<std::int64_t>(fields[0]));
+  }
+
+  [[noreturn]] void bad_corner(std::string_view tok) const {
+    src_.fail_line(line_,
+                   fmt::format("bad face corner '{}' (corners are a, a/b, a//c or a/b/c, each "
+                               "an integer)",
+                               tok));
+  }
+
+  // OBJ indices are 1-based; negative ones count back from the last vertex read so far.
+  std::int64_t position_index(std::int64_t index) const {
+    if (index == 0) src_.fail_line(line_, "vertex index 0 (OBJ indices start at 1)");
+    if (index > 0) return index - 1;
     const std::int64_t count = std::int64_t(positions_.size());
-    if (-*index > count)
+    if (index < -count)
       src_.fail_line(line_, fmt::format("relative vertex index {} reaches before the first "
                                         "vertex: only {} vertices so far",
-                                        *index, count));
-    return count + *index;
+                                        index, count));
+    return count + index;
   }
 
   // Polygons are fan-triangulated around their first corner, as the OBJ writers we know expect.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 
 namespace epobvh::detail {
 
@@ -25,14 +26,58 @@ inline std::string_view next_token(std::string_view& s) {
   return t;
 }
 
-// The whole token as a number of type T, or nullopt (also for trailing junk or out of range).
-// A leading '+' is accepted, as strtod does; "nan" and "inf" are accepted for floats.
+// Whether a decimal number that from_chars found out of range is below 1 in magnitude (it
+// underflowed) rather than above (it overflowed): the position of its first non-zero digit
+// relative to the point, plus its exponent.
+inline bool magnitude_below_one(std::string_view t) {
+  std::size_t i = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
+  std::int64_t lead = 0;  // decimal exponent of the first non-zero digit
+  bool seen_point = false, seen_digit = false;
+  std::int64_t before_point = 0, zeros_after_point = 0;
+  for (; i < t.size() && t[i] != 'e' && t[i] != 'E'; ++i) {
+    if (t[i] == '.') {
+      seen_point = true;
+    } else if (!seen_digit && t[i] == '0') {
+      if (seen_point) ++zeros_after_point;
+    } else {
+      if (!seen_digit && seen_point) lead = -zeros_after_point - 1;
+      if (!seen_point) ++before_point;
+      seen_digit = true;
+    }
+  }
+  if (before_point > 0) lead = before_point - 1;
+  std::int64_t exponent = 0;
+  if (i < t.size()) {
+    std::string_view e = t.substr(i + 1);
+    if (!e.empty() && e[0] == '+') e.remove_prefix(1);
+    const auto [end, ec] = std::from_chars(e.data(), e.data() + e.size(), exponent);
+    // An exponent beyond int64 decides alone.
+    if (ec == std::errc::result_out_of_range) return e[0] == '-';
+  }
+  return lead + exponent < 0;
+}
+
+enum class NumberError { none, syntax, range };
+
+// The whole token as a number of type T, or nullopt with the reason in `why`: not a number
+// (trailing junk included), or beyond the type's range. A float that underflows is a valid
+// number and rounds to zero, as IEEE rounding would. A leading '+' is accepted, as strtod does;
+// "nan" and "inf" are accepted for floats.
 template <typename T>
-std::optional<T> parse_number(std::string_view t) {
+std::optional<T> parse_number(std::string_view t, NumberError* why = nullptr) {
   if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
   T v{};
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
+  NumberError e = NumberError::none;
+  if (end != t.data() + t.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+    e = NumberError::syntax;
+  else if (ec == std::errc::result_out_of_range) {
+    if constexpr (std::is_floating_point_v<T>)
+      if (magnitude_below_one(t)) return t[0] == '-' ? -T(0) : T(0);
+    e = NumberError::range;
+  }
+  if (why) *why = e;
+  if (e != NumberError::none) return std::nullopt;
   return v;
 }
 

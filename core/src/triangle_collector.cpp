@@ -6,6 +6,15 @@
 
 namespace epobvh::detail {
 
+void TriangleCollector::out_of_range(const Triangle& t, const std::string& where) const {
+  const Vec3f& worst = max_abs(t.v0) >= max_abs(t.v1) && max_abs(t.v0) >= max_abs(t.v2) ? t.v0
+                       : max_abs(t.v1) >= max_abs(t.v2)                                 ? t.v1
+                                                                                        : t.v2;
+  throw InputError(fmt::format(
+      "{}: {}: vertex {} is outside the coordinate range [-{:g}, {:g}] (docs/formats.md)",
+      scene_.name, where, point_text(worst), kMaxSceneCoordinate, kMaxSceneCoordinate));
+}
+
 void TriangleCollector::finish(const std::string& source) {
   LoadReport& r = scene_.report;
   if (r.non_finite > 0)

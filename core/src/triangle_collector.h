@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/scene.h"
 #include "epobvh/core/scene_io.h"
 
@@ -20,7 +21,8 @@ class TriangleCollector {
   std::size_t size() const { return scene_.triangles.size(); }
 
   // `where()` names the triangle's source ("line 12", "face 7"); it is called only for the first
-  // triangle of each degenerate kind, so loaders can pass a lambda that formats lazily.
+  // triangle of each degenerate kind, so loaders can pass a lambda that formats lazily. A finite
+  // corner outside kMaxSceneCoordinate is an error: no ray could be traced through it.
   template <typename Where>
   void add(const Triangle& t, Where&& where) {
     ++scene_.report.triangles_read;
@@ -29,6 +31,7 @@ class TriangleCollector {
       ++scene_.report.dropped;
       return;
     }
+    if (!in_scene_range(t)) out_of_range(t, where());
     if (t.area() == 0.0) {
       if (scene_.report.zero_area++ == 0) first_zero_area_ = where();
       if (!options_.keep_degenerate) {
@@ -38,6 +41,12 @@ class TriangleCollector {
     }
     scene_.triangles.push_back(t);
   }
+
+  static bool in_scene_range(const Triangle& t) {
+    return max_abs(t.v0) <= kMaxSceneCoordinate && max_abs(t.v1) <= kMaxSceneCoordinate &&
+           max_abs(t.v2) <= kMaxSceneCoordinate;
+  }
+  [[noreturn]] void out_of_range(const Triangle& t, const std::string& where) const;
 
   void warn(std::string warning) { scene_.report.warnings.push_back(std::move(warning)); }
 

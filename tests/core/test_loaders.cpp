@@ -2,6 +2,7 @@
 // derived by hand; every malformed input must give an InputError naming the file and the line or
 // byte offset.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "epobvh/core/builtin_scenes.h"
+#include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/scene_io.h"
 #include "test_support.h"
@@ -147,7 +149,59 @@ TEST(ObjLoader, BadInputNamesFileAndLine) {
   expect_error(dir, "corner.obj", v3 + "f 1/a 2 3\n", "line 4", "bad face corner '1/a'");
   expect_error(dir, "corner2.obj", v3 + "f 1 2/1/ 3\n", "line 4", "bad face corner '2/1/'");
   expect_error(dir, "two.obj", v3 + "f 1 2\n", "line 4", "at least 3 corners");
-  expect_error(dir, "huge.obj", "v 1e39 0 0\nv 0 1 0\n", "line 1", "bad number '1e39'");
+  expect_error(dir, "huge.obj", "v 1e39 0 0\nv 0 1 0\n", "line 1",
+               "number '1e39' in 'v' is out of float range");
+  expect_error(dir, "huge2.obj", "v -1e4000 0 0\nv 0 1 0\n", "line 1", "out of float range");
+}
+
+// A number below the float range is valid and rounds to (signed) zero; one of the smallest
+// subnormals stays what from_chars makes of it.
+TEST(ObjLoader, TinyNumbersRoundToZero) {
+  TempDir dir;
+  const std::string path = dir.file("tiny.obj");
+  write_file(
+      path,
+      "v 0 0 0\nv 1 1e-50 -1e-400\nv 0 1 0.00000000000000000000000000000000000000000000000001e3\n"
+      "v 1.4e-45 1 0\nf 1 2 3\nf 1 4 3\n");
+  const Scene s = load_scene(path);
+  ASSERT_EQ(s.triangles.size(), 2u);
+  EXPECT_EQ(s.triangles[0].v1.y, 0.0f);
+  EXPECT_EQ(s.triangles[0].v1.z, 0.0f);
+  EXPECT_TRUE(std::signbit(s.triangles[0].v1.z));
+  EXPECT_EQ(s.triangles[0].v2.z, 0.0f);
+  EXPECT_EQ(s.triangles[1].v1.x, std::numeric_limits<float>::denorm_min());
+}
+
+// One rule for corners: a, a/b, a//c, a/b/c with integers; a '/' with nothing after it is bad
+// wherever it is, and a fourth field too.
+TEST(ObjLoader, FaceCornersFollowOneRule) {
+  TempDir dir;
+  const std::string v3 = "v 0 0 0\nv 1 0 0\nv 1 1 0\n";
+  for (const char* corner : {"1/", "1//", "1/2/", "1///", "/1", "1/2/3/4", "1//a", "+"})
+    expect_error(dir, "c.obj", v3 + "f " + corner + " 2 3\n", "line 4",
+                 std::string("bad face corner '") + corner + "'");
+  for (const char* corner : {"1", "1/7", "1//7", "1/7/8", "-3", "-3/-1/-1"}) {
+    const std::string path = dir.file("ok.obj");
+    write_file(path, v3 + "f " + corner + " 2 3\n");
+    expect_triangles(load_scene(path).triangles, {tri(P0, P1, P2)});
+  }
+}
+
+// Scenes are held to the coordinate range of docs/formats.md: the limit itself loads, the next
+// float beyond it is an error naming the line and the vertex.
+TEST(ObjLoader, CoordinatesBeyondTheRangeAreRejected) {
+  TempDir dir;
+  const float limit = float(kMaxSceneCoordinate);
+  const float limit_below = std::nextafter(limit, 0.0f);  // float(1e17) may round above 1e17
+  const float edge = double(limit) <= kMaxSceneCoordinate ? limit : limit_below;
+  const std::string ok = dir.file("edge.obj");
+  write_file(ok, fmt::format("v {} 0 0\nv 0 1 0\nv 0 0 {}\nf 1 2 3\n", edge, -edge));
+  ASSERT_EQ(load_scene(ok).triangles.size(), 1u);
+  const float beyond = std::nextafter(edge, INFINITY);
+  expect_error(dir, "far.obj", fmt::format("v 0 0 0\nv 0 1 0\nv 0 0 {:.9g}\nf 1 2 3\n", -beyond),
+               "line 4", "outside the coordinate range");
+  expect_error(dir, "far2.obj", "v 1e20 0 0\nv 1e20 1 0\nv 1e20 1 1\nf 1 2 3\n", "line 4",
+               "vertex (1e+20, 0, 0)");
 }
 
 TEST(ObjLoader, EmptyAndTriangleFreeFilesAreErrors) {
@@ -625,6 +679,25 @@ TEST(GltfLoader, MalformedFilesAreErrors) {
   expect_error(dir, "broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [", "",
                "cannot read it as glTF");
   expect_error(dir, "short.glb", "glTF\x02", "", "cannot read it as glTF");
+}
+
+// The GLB header's length and the chunk lengths must describe the file: a header that claims
+// 10^9 bytes, or a chunk that runs past the end, is an error naming the byte.
+TEST(GltfLoader, GlbLengthsMustMatchTheFile) {
+  TempDir dir;
+  const std::string good = glb();
+  auto with_u32 = [&](std::size_t at, std::uint32_t v) {
+    std::string b = good;
+    for (int k = 0; k < 4; ++k) b[at + std::size_t(k)] = char((v >> (8 * k)) & 0xFF);
+    return b;
+  };
+  expect_error(dir, "long.glb", with_u32(8, 1000000000), "byte 8",
+               fmt::format("length of 1000000000 bytes, the file has {}", good.size()));
+  expect_error(dir, "version.glb", with_u32(4, 1), "byte 4", "GLB version 1");
+  expect_error(dir, "chunk.glb", with_u32(12, 1u << 30), "byte 12", "runs past the end");
+  expect_error(dir, "cut.glb",
+               with_u32(8, std::uint32_t(good.size() - 4)).substr(0, good.size() - 4), "byte",
+               "GLB chunk");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,0 +1,40 @@
+#pragma once
+// The coordinates the program handles, decided once (docs/formats.md, "Coordinate range").
+//
+// Embree 3 asserts that every ray component is within +-1.844e18 (its FLT_LARGE) and ends the
+// process otherwise; float box areas overflow from extents of about 7e18. Rays and cameras are
+// therefore held to kMaxRayCoordinate, and scenes to a tenth of it, so that what is derived from
+// a scene (the default camera, at most about 4.1 times the largest coordinate away from the
+// origin, and ray origins lifted off the surface) stays within the ray range.
+
+#include <cmath>
+#include <string>
+
+#include "epobvh/core/vec3.h"
+
+namespace epobvh {
+
+// Ray origins and direction components, camera eye and target: |x| <= 1e18.
+inline constexpr double kMaxRayCoordinate = 1e18;
+// Scene vertices: |x| <= 1e17.
+inline constexpr double kMaxSceneCoordinate = 1e17;
+
+// The largest |component| of v (NaN compares false everywhere: is_finite() first).
+inline double max_abs(const Vec3f& v) {
+  return std::fmax(std::fabs(double(v.x)),
+                   std::fmax(std::fabs(double(v.y)), std::fabs(double(v.z))));
+}
+
+// Finite, and every component within +-limit.
+inline bool within(const Vec3f& v, double limit) { return is_finite(v) && max_abs(v) <= limit; }
+
+// The distance from |x| to the next float: the resolution of coordinates near x.
+inline double float_spacing(double x) {
+  const float f = float(std::fabs(x));
+  return double(std::nextafter(f, INFINITY)) - double(f);
+}
+
+// "(1e+20, 0, 0)": a point in messages.
+std::string point_text(const Vec3f& v);
+
+}  // namespace epobvh

@@ -14,6 +14,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/measure.h"
 #include "epobvh/metrics/camera.h"
+#include "epobvh/metrics/rays.h"
 
 namespace epobvh {
 
@@ -198,7 +199,8 @@ RaySetEntry read_rays(const std::string& file, const toml::table& t, std::size_t
   if (e.type == "primary") {
     for (const char* key : {"width", "height"}) {
       const double v = r.number(key, 0, true);
-      if (v < 1 || v > 16384) r.fail(r.get(key), key, "primary rays need it, in [1, 16384]");
+      if (v < 1 || v > kMaxImageSide)
+        r.fail(r.get(key), key, fmt::format("primary rays need it, in [1, {}]", kMaxImageSide));
       (key[0] == 'w' ? e.width : e.height) = std::uint32_t(v);
     }
     if (r.get("count")) r.fail(r.get("count"), "count", "primary rays take width and height");
@@ -207,12 +209,18 @@ RaySetEntry read_rays(const std::string& file, const toml::table& t, std::size_t
     for (const char* key : {"width", "height"})
       if (r.get(key)) r.fail(r.get(key), key, "only primary rays have an image size");
     const double count = r.number("count", 0, true);
-    if (count < 1) r.fail(r.get("count"), "count", "missing or < 1");
+    if (count < 1 || count > double(kMaxRays))
+      r.fail(r.get("count"), "count", fmt::format("must be in [1, {}]", kMaxRays));
     e.count = std::uint64_t(count);
   }
-  const double seed = r.number("seed", 1, true);
-  if (seed < 0) r.fail(r.get("seed"), "seed", "must be >= 0");
-  e.seed = std::uint64_t(seed);
+  // The option table's rule, as for --seed: an integer in [0, 2^64 - 1], never through a double,
+  // which would round seeds above 2^53.
+  if (const toml::node* n = r.get("seed")) {
+    const BuildOption& seed = *find_build_option("seed");
+    BuildOptions scratch;
+    seed.set(scratch, r.value(n, seed));
+    e.seed = scratch.seed;
+  }
   return e;
 }
 

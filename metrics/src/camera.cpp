@@ -7,7 +7,9 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
+#include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
 
 namespace epobvh {
@@ -47,12 +49,24 @@ Vec3f parse_vec(std::string_view value, const std::string& where) {
   return v;
 }
 
-void parse_entry(std::string_view entry, const std::string& where, Camera& c) {
+// The keys given so far: each at most once, wherever it is in the text.
+struct SeenKeys {
+  std::string names;
+  void add(std::string_view key, const std::string& where) {
+    const std::string tagged = " " + std::string(key) + " ";
+    if (names.find(tagged) != std::string::npos)
+      throw InputError(fmt::format("{}: key '{}' given twice", where, key));
+    names += tagged;
+  }
+};
+
+void parse_entry(std::string_view entry, const std::string& where, Camera& c, SeenKeys& seen) {
   const std::size_t eq = entry.find('=');
   if (eq == std::string_view::npos)
     throw InputError(
         fmt::format("{}: '{}' is not KEY=VALUE (keys: eye, target, up, fov)", where, entry));
   const std::string_view key = entry.substr(0, eq), value = entry.substr(eq + 1);
+  if (key == "eye" || key == "target" || key == "up" || key == "fov") seen.add(key, where);
   if (key == "eye")
     c.eye = parse_vec(value, where);
   else if (key == "target")
@@ -72,6 +86,7 @@ void parse_entry(std::string_view entry, const std::string& where, Camera& c) {
 
 Camera parse_camera(std::string_view text, std::string_view source, const Camera& base) {
   Camera c = base;
+  SeenKeys seen;
   std::size_t line_start = 0;
   for (int line = 1; line_start <= text.size(); ++line) {
     std::size_t end = text.find('\n', line_start);
@@ -85,12 +100,16 @@ Camera parse_camera(std::string_view text, std::string_view source, const Camera
     while (i < l.size()) {
       const std::size_t j = l.find_first_of(" \t\r;", i);
       const std::size_t stop = j == std::string_view::npos ? l.size() : j;
-      if (stop > i) parse_entry(l.substr(i, stop - i), where, c);
+      if (stop > i) parse_entry(l.substr(i, stop - i), where, c, seen);
       i = stop + 1;
     }
     line_start = end + 1;
   }
-  frame(c, 1, 1);  // validates
+  try {
+    frame(c, 1, 1);  // validates
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", source, e.what()));
+  }
   return c;
 }
 
@@ -102,15 +121,40 @@ Camera read_camera(const std::string& path, const Camera& base) {
   return parse_camera(ss.str() + "\n", path, base);
 }
 
+namespace {
+
+// The eye and the target within the ray range, and far enough apart, in float steps at their
+// coordinates, that the view direction is known to 1/1024 rad: a camera beside a scene far from
+// the origin (a unit quad at x = 1e9) would otherwise collapse into the scene's plane.
+void check_placement(const Camera& c) {
+  for (const auto& [name, p] : {std::pair{"eye", c.eye}, std::pair{"target", c.target}})
+    if (!within(p, kMaxRayCoordinate))
+      throw InputError(
+          fmt::format("{} {} is outside the coordinate range [-{:g}, {:g}] "
+                      "(docs/formats.md)",
+                      name, point_text(p), kMaxRayCoordinate, kMaxRayCoordinate));
+  const double distance = length(Vec3d(c.target) - Vec3d(c.eye));
+  const double spacing = float_spacing(std::max(max_abs(c.eye), max_abs(c.target)));
+  if (distance > 0 && distance < 1024 * spacing)
+    throw InputError(fmt::format(
+        "eye {} and target {} are {:g} apart, less than 1024 float steps ({:g} each) "
+        "at their coordinates: the view direction cannot be resolved (docs/traversal.md, "
+        "\"Float resolution\")",
+        point_text(c.eye), point_text(c.target), distance, spacing));
+}
+
+}  // namespace
+
 CameraFrame frame(const Camera& c, std::uint32_t width, std::uint32_t height) {
   if (!(c.fov_y > 0 && c.fov_y < 180))
-    throw InputError(fmt::format("camera: fov = {} must be in (0, 180) degrees", c.fov_y));
+    throw InputError(fmt::format("fov = {} must be in (0, 180) degrees", c.fov_y));
+  check_placement(c);
   const Vec3d eye(c.eye), view = Vec3d(c.target) - eye;
-  if (!(length(view) > 0)) throw InputError("camera: eye and target coincide");
+  if (!(length(view) > 0)) throw InputError("eye and target coincide");
   const Vec3d f = normalize(view);
   const Vec3d r = cross(f, Vec3d(c.up));
   if (!(length(r) > 1e-9 * length(Vec3d(c.up))) || !(length(Vec3d(c.up)) > 0))
-    throw InputError("camera: up is zero or parallel to the view direction");
+    throw InputError("up is zero or parallel to the view direction");
   const double tan_half = std::tan(0.5 * double(c.fov_y) * std::numbers::pi / 180.0);
   const double aspect = double(width) / double(height);
   CameraFrame fr;

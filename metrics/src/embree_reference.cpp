@@ -54,6 +54,8 @@ EmbreeReference::Result EmbreeReference::trace(const RaySet& rays) const {
   out.t.assign(n, 0.0f);
   out.triangle.assign(n, UINT32_MAX);
   const bool occlusion = any_hit(rays.kind);
+  // Embree asserts on a ray it cannot trace, which ends the process.
+  check_rays(rays, "Embree's rays");
   RTCScene scene = impl_->scene;
   const auto start = std::chrono::steady_clock::now();
   parallel_chunks(n, 1024, [&](std::size_t b, std::size_t e) {

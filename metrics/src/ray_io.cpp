@@ -27,12 +27,8 @@ struct SetHeader {
 };
 static_assert(sizeof(SetHeader) == 32);
 
-bool valid(const Ray& r) {
-  return is_finite(r.org) && is_finite(r.dir) && dot(r.dir, r.dir) > 0 && r.tmin >= 0 &&
-         !std::isnan(r.tmax) && r.tmax >= r.tmin;
-}
-
-RaySet read_set(BinaryReader& c) {
+// `budget`: how many rays the sets before left of kMaxRays; checked before the rays are allocated.
+RaySet read_set(BinaryReader& c, std::uint64_t budget) {
   const std::size_t at = c.pos();
   SetHeader h;
   c.bytes(&h, sizeof h, "a ray set header");
@@ -45,13 +41,16 @@ RaySet read_set(BinaryReader& c) {
   s.width = h.width;
   s.height = h.height;
   s.seed = h.seed;
-  if (h.count > (std::uint64_t(1) << 32)) c.fail(at, fmt::format("{} rays is too many", h.count));
+  if (h.count > budget)
+    c.fail(at, fmt::format("{} rays is too many: at most {} in all the sets", h.count, kMaxRays));
   s.rays.resize(h.count);
   const std::size_t first = c.pos();
   c.bytes(s.rays.data(), h.count * sizeof(Ray), "the rays");
   for (std::size_t i = 0; i < s.rays.size(); ++i)
-    if (!valid(s.rays[i]))
-      c.fail(first + i * sizeof(Ray), "ray with a non-finite or zero direction or bad interval");
+    if (!valid_ray(s.rays[i]))
+      c.fail(first + i * sizeof(Ray),
+             "ray with a non-finite, out-of-range (docs/formats.md) or zero direction or origin, "
+             "or a bad interval");
   return s;
 }
 
@@ -87,7 +86,11 @@ RayFile read_rays(const std::string& path) {
   c.bytes(&sets, 4, "the set count");
   RayFile f;
   c.bytes(&f.scene_fingerprint, 8, "the scene fingerprint");
-  for (std::uint32_t i = 0; i < sets; ++i) f.sets.push_back(read_set(c));
+  std::uint64_t budget = kMaxRays;
+  for (std::uint32_t i = 0; i < sets; ++i) {
+    f.sets.push_back(read_set(c, budget));
+    budget -= f.sets.back().rays.size();
+  }
   if (c.remaining() != 0)
     c.fail(c.pos(), fmt::format("{} trailing bytes after the last set", c.remaining()));
   return f;

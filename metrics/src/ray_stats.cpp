@@ -1,5 +1,7 @@
 #include "epobvh/metrics/ray_stats.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,6 +65,9 @@ RayTypeStats ray_stats(const RaySet& rays, const TraceCounts& c, const CostConst
 TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
                               const std::vector<RaySet>& sets, const TraceOptions& options) {
   ThreadLimit limit(options.threads);
+  // Before any work and with or without Embree: a ray that cannot be traced is an error, never
+  // a count of zero or Embree's assertion.
+  for (const RaySet& set : sets) check_rays(set, fmt::format("the {} rays", to_string(set.kind)));
   const Traverser tree(bvh, triangles);
   std::optional<EmbreeReference> embree;
   if (options.check_embree) embree.emplace(triangles);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene.h"
@@ -49,7 +50,8 @@ RaySetSpec parse_part(std::string_view spec, std::string_view part) {
     if (x == std::string_view::npos || !parse_count(value.substr(0, x), w) ||
         !parse_count(value.substr(x + 1), h))
       bad_part(spec, part, "needs a resolution WxH of positive integers");
-    if (w > 65536 || h > 65536) bad_part(spec, part, "is larger than 65536 pixels on a side");
+    if (w > kMaxImageSide || h > kMaxImageSide)
+      bad_part(spec, part, fmt::format("is larger than {} pixels on a side", kMaxImageSide));
     s.width = std::uint32_t(w);
     s.height = std::uint32_t(h);
     s.count = w * h;
@@ -62,7 +64,7 @@ RaySetSpec parse_part(std::string_view spec, std::string_view part) {
   else
     bad_part(spec, part, "has an unknown ray kind");
   if (!parse_count(value, s.count)) bad_part(spec, part, "needs a positive integer ray count");
-  if (s.count > (std::uint64_t(1) << 32)) bad_part(spec, part, "asks for more than 2^32 rays");
+  if (s.count > kMaxRays) bad_part(spec, part, fmt::format("asks for more than {} rays", kMaxRays));
   return s;
 }
 
@@ -124,10 +126,23 @@ struct SurfaceSampler {
   }
 };
 
-double diagonal(const std::vector<Triangle>& triangles) {
+Boxf bounds_of(const std::vector<Triangle>& triangles) {
   Boxf b;
   for (const Triangle& t : triangles) b.extend(t.bounds());
-  return length(Vec3d(b.extent()));
+  return b;
+}
+
+// The origins are lifted by `offset` along the normal and then rounded to float: where floats
+// are farther apart than that, the lift is lost and the rays start on (or behind) their surface.
+void check_lift(const Boxf& bounds, double offset, RayKind kind) {
+  const double far = std::max(max_abs(bounds.lo), max_abs(bounds.hi));
+  const double spacing = float_spacing(far);
+  if (offset >= spacing) return;
+  throw InputError(fmt::format(
+      "{} rays: the scene reaches {:g}, where floats are {:g} apart, more than the rays' lift off "
+      "the surface ({:g}, 1e-05 of the scene diagonal): the origins would stay on the surface. "
+      "Move the scene nearer the origin (docs/traversal.md, \"Float resolution\")",
+      to_string(kind), far, spacing, offset));
 }
 
 constexpr std::size_t kChunk = 4096;
@@ -144,8 +159,10 @@ RaySet surface_rays(const std::vector<Triangle>& triangles, const RaySetSpec& sp
   }
   if (!(sum > 0))
     throw InputError(fmt::format("{} rays need a scene of positive area", to_string(spec.kind)));
-  const double diag = diagonal(triangles);
+  const Boxf bounds = bounds_of(triangles);
+  const double diag = length(Vec3d(bounds.extent()));
   s.offset = o.offset * diag;
+  check_lift(bounds, s.offset, spec.kind);
   s.tmax = spec.kind == RayKind::ao ? o.ao_distance * diag
                                     : double(std::numeric_limits<float>::infinity());
   RaySet set;
@@ -163,10 +180,14 @@ RaySet surface_rays(const std::vector<Triangle>& triangles, const RaySetSpec& sp
 
 RaySet primary_rays(const std::vector<Triangle>& triangles, const RaySetSpec& spec,
                     const RayOptions& o) {
-  Boxf bounds;
-  for (const Triangle& t : triangles) bounds.extend(t.bounds());
-  const Camera cam = o.has_camera ? o.camera : default_camera(bounds);
-  const CameraFrame f = frame(cam, spec.width, spec.height);
+  const Camera cam = o.has_camera ? o.camera : default_camera(bounds_of(triangles));
+  CameraFrame f;
+  try {
+    f = frame(cam, spec.width, spec.height);
+  } catch (const InputError& e) {
+    throw InputError(
+        fmt::format("primary rays: the {}camera: {}", o.has_camera ? "" : "default ", e.what()));
+  }
   RaySet set;
   set.kind = RayKind::primary;
   set.width = spec.width;
@@ -187,8 +208,25 @@ RaySet primary_rays(const std::vector<Triangle>& triangles, const RaySetSpec& sp
 
 }  // namespace
 
+bool valid_ray(const Ray& r) {
+  return within(r.org, kMaxRayCoordinate) && within(r.dir, kMaxRayCoordinate) &&
+         max_abs(r.dir) > 0 && r.tmin >= 0 && !std::isnan(r.tmax) && r.tmax >= r.tmin;
+}
+
+void check_rays(const RaySet& set, std::string_view what) {
+  for (std::size_t i = 0; i < set.rays.size(); ++i) {
+    const Ray& r = set.rays[i];
+    if (valid_ray(r)) continue;
+    throw InputError(fmt::format(
+        "{}: ray {} (origin {}, direction {}, t in [{:g}, {:g}]) cannot be traced: origin and "
+        "direction must be finite and within +-{:g}, the direction non-zero, 0 <= tmin <= tmax",
+        what, i, point_text(r.org), point_text(r.dir), r.tmin, r.tmax, kMaxRayCoordinate));
+  }
+}
+
 std::vector<RaySetSpec> parse_ray_spec(std::string_view spec) {
   std::vector<RaySetSpec> out;
+  std::uint64_t total = 0;
   std::size_t start = 0;
   while (start <= spec.size()) {
     std::size_t comma = spec.find(',', start);
@@ -198,6 +236,10 @@ std::vector<RaySetSpec> parse_ray_spec(std::string_view spec) {
     const RaySetSpec s = parse_part(spec, part);
     for (const RaySetSpec& o : out)
       if (o.kind == s.kind) bad_part(spec, part, "repeats a ray kind");
+    total += s.count;
+    if (total > kMaxRays)
+      throw InputError(
+          fmt::format("--rays '{}': more than {} rays in all (docs/traversal.md)", spec, kMaxRays));
     out.push_back(s);
     start = comma + 1;
   }

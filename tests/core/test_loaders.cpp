@@ -192,7 +192,8 @@ TEST(ObjLoader, FaceCornersFollowOneRule) {
 TEST(ObjLoader, CoordinatesBeyondTheRangeAreRejected) {
   TempDir dir;
   const float limit = float(kMaxSceneCoordinate);
-  const float limit_below = std::nextafter(limit, 0.0f);  // float(1e17) may round above 1e17
+  const float limit_below =
+      std::nextafter(limit, 0.0f);  // the float nearest the limit may be above it
   const float edge = double(limit) <= kMaxSceneCoordinate ? limit : limit_below;
   const std::string ok = dir.file("edge.obj");
   write_file(ok, fmt::format("v {} 0 0\nv 0 1 0\nv 0 0 {}\nf 1 2 3\n", edge, -edge));

@@ -176,6 +176,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown ray type", scene + "[[rays]]\ntype = \"laser\"\ncount = 5\n" + sah, 4,
                 "type"},
         BadCase{"missing ray count", scene + "[[rays]]\ntype = \"ao\"\n" + sah, 3, "count"},
+        BadCase{"too many rays", scene + "[[rays]]\ntype = \"ao\"\ncount = 268435457\n" + sah, 5,
+                "count"},
+        BadCase{"negative ray seed",
+                scene + "[[rays]]\ntype = \"ao\"\ncount = 5\nseed = -1\n" + sah, 6, "seed"},
+        BadCase{"ray seed as a float",
+                scene + "[[rays]]\ntype = \"ao\"\ncount = 5\nseed = 1e3\n" + sah, 6, "seed"},
         BadCase{"primary without size", scene + "[[rays]]\ntype = \"primary\"\nwidth = 8\n" + sah,
                 3, "height"},
         BadCase{"missing scene spec", "[[scene]]\nname = \"x\"\n" + rays + sah, 1, "spec"},
@@ -189,6 +195,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative cost", "[costs]\nct = -1\n" + scene + rays + sah, 2, "ct"},
         BadCase{"heat map of an unknown tree",
                 scene + rays + sah + "[heatmap]\ntrees = [\"sweep\"]\n", 9, "trees"}));
+
+// 2^53 + 1 is the first integer a double cannot hold: a seed read through a double would
+// silently become 2^53.
+TEST(ExperimentConfig, RaySeedsAreExactIntegers) {
+  const std::string text = std::string("[[scene]]\nspec = \"builtin:room\"\n") +
+                           "[[rays]]\ntype = \"ao\"\ncount = 5\nseed = 9007199254740993\n" +
+                           "[[builder]]\nname = \"sah\"\n";
+  const ExperimentConfig c = parse_config_text(text, "seed.toml");
+  ASSERT_EQ(c.rays.size(), 1u);
+  EXPECT_EQ(c.rays[0].seed, (std::uint64_t(1) << 53) + 1);
+}
 
 TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
   std::string text = scene + rays + "[[builder]]\nname = \"epo\"\n";

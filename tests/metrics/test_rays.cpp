@@ -8,8 +8,10 @@
 #include <fstream>
 #include <numbers>
 
+#include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
+#include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/rays.h"
 #include "test_support.h"
 
@@ -208,6 +210,123 @@ TEST(RayFile, RoundTripsAndRejectsDamage) {
   const float q = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(nan.data() + 24 + 32 + 3 * 32 + 16, &q, 4);
   EXPECT_NE(rewrite(nan).find("byte 152"), std::string::npos) << rewrite(nan);
+}
+
+}  // namespace
+}  // namespace epobvh
+
+namespace epobvh {
+namespace {
+
+// The limits of docs/traversal.md, checked when the spec is parsed: nothing is allocated.
+TEST(RaySpec, SizesAreCheckedAgainstTheLimit) {
+  EXPECT_EQ(parse_ray_spec("primary:16384x16384")[0].count, kMaxRays);
+  EXPECT_NE(error_of([] { parse_ray_spec("primary:65536x65536"); }).find("16384 pixels"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_ray_spec("diffuse:268435457"); }).find("more than 268435456"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_ray_spec("primary:16384x16384,ao:1"); }).find("in all"),
+            std::string::npos);
+}
+
+// Hand cases of a ray either side of every bound.
+TEST(RayChecks, ValidRayHoldsEveryBound) {
+  const float big = float(kMaxRayCoordinate);  // 1e13 rounds to a float below 1e13
+  ASSERT_LE(double(big), kMaxRayCoordinate);
+  const float beyond = std::nextafter(big, INFINITY);
+  const float inf = INFINITY;
+  EXPECT_TRUE(valid_ray({{big, -big, 0}, 0, {0, 0, 1}, inf}));
+  EXPECT_FALSE(valid_ray({{beyond, 0, 0}, 0, {0, 0, 1}, inf}));
+  EXPECT_TRUE(valid_ray({{0, 0, 0}, 0, {big, 0, 0}, 1}));
+  EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {1e30f, 0, 0}, 1}));
+  EXPECT_FALSE(valid_ray({{NAN, 0, 0}, 0, {0, 0, 1}, 1}));
+  EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {0, 0, 0}, 1}));
+  EXPECT_FALSE(valid_ray({{0, 0, 0}, 2, {0, 0, 1}, 1}));
+  EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {0, 0, 1}, NAN}));
+}
+
+// A set Embree would assert on, or that holds NaN, is an InputError before tracing, with the
+// Embree check and without it (where the rays would otherwise count as m = 0).
+TEST(RayChecks, BadRaysNeverReachTheTraversal) {
+  const std::vector<Triangle> tris = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}};
+  Bvh bvh;
+  bvh.nodes.push_back({tris[0].bounds(), 0, 1});
+  bvh.refs = {0};
+  bvh.triangle_count = 1;
+  for (const Ray bad :
+       {Ray{{1e19f, 0, 1}, 0, {0, 0, -1}, INFINITY}, Ray{{2e13f, 0, 1}, 0, {-1, 0, 0}, INFINITY},
+        Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1e30f}, INFINITY},
+        Ray{{NAN, 0, 1}, 0, {0, 0, -1}, INFINITY}})
+    for (const bool embree : {true, false}) {
+      RaySet set;
+      set.kind = RayKind::primary;
+      set.width = 2;
+      set.height = 1;
+      set.rays = {{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, INFINITY}, bad};
+      const std::string e = error_of([&] {
+        measure_traversal(bvh, tris, {set}, TraceOptions{{}, 1, embree});
+      });
+      EXPECT_NE(e.find("the primary rays: ray 1"), std::string::npos) << e;
+    }
+}
+
+// A ray file whose ray has a 1e30 direction is refused at that ray's byte.
+TEST(RayChecks, RayFileWithAHugeDirectionNamesTheByte) {
+  test::TempDir dir;
+  RayFile f;
+  RaySet set;
+  set.kind = RayKind::diffuse;
+  set.rays = {{{0, 0, 1}, 0, {0, 0, -1}, INFINITY}, {{0, 0, 1}, 0, {0, 1e30f, -1}, INFINITY}};
+  f.sets.push_back(set);
+  const std::string path = dir.file("huge.bin");
+  write_rays(path, f);
+  const std::string e = error_of([&] { read_rays(path); });
+  // 24 bytes of file header, 32 of set header, then the second 32-byte ray.
+  EXPECT_NE(e.find("byte 88"), std::string::npos) << e;
+  EXPECT_NE(e.find("out-of-range"), std::string::npos) << e;
+}
+
+// A unit square in the plane x = X, diagonal sqrt 2: the origins are lifted by 1e-5 sqrt 2 =
+// 1.414e-5. Floats in [64, 128) are 2^-17 = 7.6e-6 apart, in [128, 256) 2^-16 = 1.53e-5: the lift
+// survives at X = 127 and is lost from X = 128, which must be an error, not a silent self-hit.
+std::vector<Triangle> square_at(float x) {
+  return {{{x, 0, 0}, {x, 1, 0}, {x, 1, 1}}, {{x, 0, 0}, {x, 1, 1}, {x, 0, 1}}};
+}
+
+TEST(FloatResolution, SurfaceRaysNeedTheLiftToSurvive) {
+  for (const RayKind kind : {RayKind::diffuse, RayKind::ao}) {
+    const RaySetSpec spec{kind, 100, 0, 0};
+    EXPECT_EQ(generate_rays(square_at(127), spec, {}).rays.size(), 100u);
+    const std::string e = error_of([&] { generate_rays(square_at(128), spec, {}); });
+    EXPECT_NE(e.find("floats are 1.52588e-05 apart"), std::string::npos) << e;
+    EXPECT_NE(error_of([&] { generate_rays(square_at(1e20f), spec, {}); }), "");
+  }
+}
+
+// The default camera of a unit square at x = 1e9 (floats 64 apart) would sit in the square's
+// plane and see nothing; near the origin it frames the square.
+TEST(FloatResolution, TheDefaultCameraMustResolveItsView) {
+  const RaySetSpec spec{RayKind::primary, 16, 4, 4};
+  for (const Ray& r : generate_rays(square_at(1), spec, {}).rays) EXPECT_TRUE(valid_ray(r));
+  const std::string e = error_of([&] { generate_rays(square_at(1e9f), spec, {}); });
+  EXPECT_NE(e.find("the default camera"), std::string::npos) << e;
+  EXPECT_NE(e.find("64 each"), std::string::npos) << e;
+}
+
+TEST(Camera, RangeAndRepeatedKeysAreErrors) {
+  const std::string far = error_of([] { parse_camera("eye=1e19,0,1", "--camera", Camera{}); });
+  EXPECT_NE(far.find("--camera: eye (1e+19, 0, 1) is outside the coordinate range"),
+            std::string::npos)
+      << far;
+  EXPECT_NE(error_of([] { parse_camera("target=0,-2e18,0", "--camera", Camera{}); }), "");
+  EXPECT_EQ(parse_camera("eye=1e13,0,1 target=0,0,0", "--camera", Camera{}).eye,
+            Vec3f(1e13f, 0, 1));
+  const std::string twice =
+      error_of([] { parse_camera("eye=0,0,5 target=0,0,0 eye=1,1,5", "--camera", Camera{}); });
+  EXPECT_NE(twice.find("key 'eye' given twice"), std::string::npos) << twice;
+  EXPECT_NE(
+      error_of([] { parse_camera("fov=30\nfov=40\n", "cam.txt", Camera{}); }).find("cam.txt:2"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 #pragma once
 // The coordinates the program handles, decided once (docs/formats.md, "Coordinate range").
 //
-// Embree 3 asserts that every ray component is within +-1.844e18 (its FLT_LARGE) and ends the
-// process otherwise; float box areas overflow from extents of about 7e18. Rays and cameras are
-// therefore held to kMaxRayCoordinate, and scenes to a tenth of it, so that what is derived from
-// a scene (the default camera, at most about 4.1 times the largest coordinate away from the
-// origin, and ray origins lifted off the surface) stays within the ray range.
+// Embree's cross-check is what bounds them: its triangle test loses hits from scene coordinates of
+// about 2e13 (measured: Embree agrees on every ray of a scene scaled to 8.8e12, on 3/4 of them at
+// 3.5e13; tests/metrics/test_large_coordinates.cpp), and it asserts, ending the process, on a ray
+// component beyond 1.844e18 (its FLT_LARGE). Rays and cameras are held to kMaxRayCoordinate, and
+// scenes to a tenth of it, so that what is derived from a scene (the default camera, at most about
+// 4.1 times the largest coordinate from the origin, and ray origins lifted off the surface) stays
+// within the ray range.
 
 #include <cmath>
 #include <string>
@@ -14,10 +16,10 @@
 
 namespace epobvh {
 
-// Ray origins and direction components, camera eye and target: |x| <= 1e18.
-inline constexpr double kMaxRayCoordinate = 1e18;
-// Scene vertices: |x| <= 1e17.
-inline constexpr double kMaxSceneCoordinate = 1e17;
+// Ray origins and direction components, camera eye and target: |x| <= 1e13.
+inline constexpr double kMaxRayCoordinate = 1e13;
+// Scene vertices: |x| <= 1e12.
+inline constexpr double kMaxSceneCoordinate = kMaxRayCoordinate / 10;
 
 // The largest |component| of v (NaN compares false everywhere: is_finite() first).
 inline double max_abs(const Vec3f& v) {

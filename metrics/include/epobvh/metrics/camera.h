@@ -21,7 +21,8 @@ struct Camera {
 Camera default_camera(const Boxf& bounds);
 
 // Parses "eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG" (entries separated by spaces, ';' or new
-// lines, '#' starts a comment; omitted entries keep `base`'s value). `source` names the text in
+// lines, '#' starts a comment; omitted entries keep `base`'s value, and no key may be given
+// twice). `source` names the text in
 // errors: "--camera" or a file name, with the line number for files. Throws InputError.
 Camera parse_camera(std::string_view text, std::string_view source, const Camera& base);
 // Reads a per-scene camera file in the same syntax.
@@ -34,8 +35,9 @@ struct CameraFrame {
   float width = 1, height = 1;
   Vec3f direction(std::uint32_t x, std::uint32_t y) const;
 };
-// Throws InputError when eye == target, up is parallel to the view direction or fov_y is not
-// in (0, 180).
+// Throws InputError when eye == target, up is parallel to the view direction, fov_y is not in
+// (0, 180), the eye or the target is outside kMaxRayCoordinate, or they are too close for float
+// resolution to give the view direction (coordinate_range.h, docs/traversal.md).
 CameraFrame frame(const Camera& camera, std::uint32_t width, std::uint32_t height);
 
 }  // namespace epobvh

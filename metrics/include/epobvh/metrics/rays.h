@@ -39,7 +39,14 @@ struct RaySetSpec {
   std::uint32_t width = 0, height = 0;  // primary only
 };
 
-// Parses "diffuse:1000000,primary:1024x768,ao:1000000". Throws InputError naming the bad part.
+// The most rays one command holds, in all its sets together: 2^28 (16384 x 16384 primary rays).
+// A ray takes 32 bytes and its results about as many again, so this is about 16 GiB; a request
+// beyond it is refused before anything is allocated (docs/traversal.md).
+inline constexpr std::uint64_t kMaxRays = std::uint64_t(1) << 28;
+inline constexpr std::uint32_t kMaxImageSide = 16384;  // pixels on a side of a primary set
+
+// Parses "diffuse:1000000,primary:1024x768,ao:1000000". Throws InputError naming the bad part,
+// also for more than kMaxRays rays in all.
 std::vector<RaySetSpec> parse_ray_spec(std::string_view spec);
 
 struct RayOptions {
@@ -61,8 +68,17 @@ struct RaySet {
   std::vector<Ray> rays;
 };
 
+// Whether a ray can be traced (by our kernel and by Embree): finite, origin and direction within
+// kMaxRayCoordinate (coordinate_range.h), a non-zero direction, 0 <= tmin <= tmax (tmax may be
+// +inf).
+bool valid_ray(const Ray& r);
+// Throws InputError "WHAT: ray I: ..." for the first ray of the set that is not valid. Every set
+// passes through it before it is traced.
+void check_rays(const RaySet& set, std::string_view what);
+
 // Generates one set over `triangles` (non-empty; the diffuse and ao kinds need a positive total
-// area). Runs in parallel, deterministic.
+// area, and a scene small enough against its distance from the origin that floats can lift the
+// origins off the surface: InputError otherwise). Runs in parallel, deterministic.
 RaySet generate_rays(const std::vector<Triangle>& triangles, const RaySetSpec& spec,
                      const RayOptions& options);
 std::vector<RaySet> generate_rays(const std::vector<Triangle>& triangles,

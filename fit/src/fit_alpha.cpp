@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "epobvh/core/error.h"
@@ -113,6 +115,27 @@ std::string preference(const FitResult& r) {
       -r.delta_aicc, loo);
 }
 
+// A fit whose figures are not finite (values so large that their squares overflow) says
+// nothing; it must be an error, not a report of -nan. AICc and BIC are -inf for an exact fit and
+// AICc +inf for too few trees, which is their meaning, so they are not checked here.
+void check_finite(std::span<const FitRow> rows, const ModelFit& f) {
+  const std::pair<const char*, double> figures[] = {
+      {"alpha", f.alpha}, {"k", f.k},         {"c0", f.intercept ? f.c0 : 0.0},
+      {"SSR", f.ssr},     {"sigma", f.sigma}, {"R2", f.r2}};
+  std::string bad;
+  for (const auto& [name, value] : figures)
+    if (!std::isfinite(value))
+      bad += fmt::format("{}{} = {}", bad.empty() ? "" : ", ", name, value);
+  if (bad.empty()) return;
+  double largest = 0;
+  for (const FitRow& r : rows)
+    largest = std::max({largest, std::abs(r.sah), std::abs(r.epo), std::abs(r.m)});
+  throw InputError(
+      fmt::format("fit: m = {}k*p gives non-finite results ({}); the values, up to "
+                  "{:g}, are beyond what the fit can handle",
+                  f.intercept ? "c0 + " : "", bad, largest));
+}
+
 }  // namespace
 
 const char* to_string(FitLoss loss) {
@@ -150,6 +173,7 @@ ModelFit fit_model(std::span<const FitRow> rows, bool intercept, const FitOption
   f.loss_scale = scale;
   f.iterations = e.iterations;
   goodness(rows, e, f);
+  check_finite(rows, f);
   if (options.leave_one_out) leave_one_out(rows, intercept, options.loss, scale, f);
   return f;
 }

@@ -92,3 +92,25 @@ TEST(FitErrors, BadWeightAndLossScale) {
 
 }  // namespace
 }  // namespace epobvh
+
+namespace epobvh {
+namespace {
+
+// One m of 1e300: its square overflows, and both models' figures would be NaN and infinities.
+// Each model must be an error naming what is not finite, never a report with a number in it.
+TEST(FitErrors, HugeValuesGiveAnErrorNotNaN) {
+  auto rows = test::population(test::Truth{}, 12, 3);
+  rows[3].m = 1e300;
+  for (const bool intercept : {false, true}) {
+    const std::string message = error_of([&] { fit_model(rows, intercept); });
+    EXPECT_NE(message.find("non-finite results"), std::string::npos) << message;
+    EXPECT_NE(message.find("1e+300"), std::string::npos) << message;
+  }
+  EXPECT_NE(error_of([&] { fit_alpha(rows); }), "");
+  // The same population without the huge value fits.
+  rows[3].m = rows[2].m;
+  EXPECT_TRUE(std::isfinite(fit_alpha(rows).proportional.k));
+}
+
+}  // namespace
+}  // namespace epobvh

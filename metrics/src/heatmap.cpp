@@ -106,6 +106,21 @@ void colour_bar(Canvas& c, int x, int y, int h, double top, bool clamped,
   }
 }
 
+// The title of panel i, no wider than the panel, so that neighbours never overlap: with its mean
+// if that fits (the mean is on the colour bar anyway), else the label cut short with "...".
+std::string title(const std::vector<HeatmapPanel>& panels, std::size_t i, int width) {
+  const std::string tag = panels.size() > 1 ? fmt::format("{}: ", i + 1) : "";
+  const std::string& label = panels[i].label;
+  const std::string full = fmt::format("{}{} (mean {})", tag, label, number(mean(panels[i].cost)));
+  if (text_width(full) <= width) return full;
+  if (text_width(tag + label) <= width) return tag + label;
+  for (std::size_t n = label.size(); n-- > 0;) {
+    const std::string cut = tag + label.substr(0, n) + "...";
+    if (text_width(cut) <= width) return cut;
+  }
+  return "";
+}
+
 }  // namespace
 
 HeatmapLayout heatmap_layout() { return {10, 20, 18}; }
@@ -159,12 +174,7 @@ Image render_heatmap(const std::vector<HeatmapPanel>& panels) {
   c.rect(0, 0, int(img.width), int(img.height), kBackground);
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const int x0 = int(l.panel_x(i, w)), y0 = int(l.panel_y());
-    const std::string tag = panels.size() > 1 ? fmt::format("{}: ", i + 1) : "";
-    std::string title =
-        fmt::format("{}{} (mean {})", tag, panels[i].label, number(mean(panels[i].cost)));
-    // Too wide for the panel: the mean is on the colour bar anyway.
-    if (text_width(title) > int(w)) title = tag + panels[i].label;
-    c.text(x0, 2, title, kText);
+    c.text(x0, 2, title(panels, i, int(w)), kText);
     for (std::uint32_t y = 0; y < h; ++y)
       for (std::uint32_t x = 0; x < w; ++x)
         c.set(x0 + int(x), y0 + int(y), heat_colour(panels[i].cost[y * w + x] / top));

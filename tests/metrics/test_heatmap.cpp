@@ -71,6 +71,33 @@ TEST(Heatmap, TwoPanelsShareOneScale) {
   stbi_image_free(img);
 }
 
+// Two 320x240 panels whose labels are full tree descriptions, far wider than a panel: every
+// pixel of the title band drawn in the text colour lies over its own panel, and each panel has
+// a title.
+TEST(Heatmap, TitlesStayOverTheirPanels) {
+  const std::uint32_t w = 320, h = 240;
+  const std::string a =
+      "epo max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1 alpha=0.25 spatial_splits=true "
+      "spatial_price=1 spatial_overlap=1e-05 max_refs=1.5 no_unsplit=false presplit_budget=0 "
+      "epo_weight=plain";
+  const std::string b = "sah max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1 and more words here";
+  const Image img = render_heatmap({ramp(w, h, 1, a), ramp(w, h, 2, b)});
+  const HeatmapLayout l = heatmap_layout();
+  std::size_t inside[2] = {0, 0}, outside = 0;
+  for (std::uint32_t y = 0; y < l.panel_y(); ++y)
+    for (std::uint32_t x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = &img.rgb[(std::size_t(y) * img.width + x) * 3];
+      if (p[0] != 235 || p[1] != 235 || p[2] != 235) continue;  // not text
+      bool over = false;
+      for (std::size_t i = 0; i < 2; ++i)
+        if (x >= l.panel_x(i, w) && x < l.panel_x(i, w) + w) ++inside[i], over = true;
+      outside += !over;
+    }
+  EXPECT_EQ(outside, 0u);
+  EXPECT_GT(inside[0], 0u);
+  EXPECT_GT(inside[1], 0u);
+}
+
 TEST(Heatmap, RejectsMismatchedPanelsAndUnwritablePaths) {
   EXPECT_THROW(render_heatmap({ramp(8, 8, 1, "a"), ramp(8, 9, 1, "b")}), InputError);
   EXPECT_THROW(write_heatmap("/nonexistent/dir/x.png", {ramp(8, 8, 1, "a")}), InputError);

@@ -19,7 +19,8 @@ void add_run(CLI::App& parent) {
       "run every cell (scene x tree x ray set) of a TOML config; finished cells are kept "
       "and skipped by a re-run (docs/experiments.md)");
   add_input_file(*cmd, "CONFIG", args->config, "the experiment's TOML file");
-  cmd->add_option("--out", args->out, "results folder (default: out/<config name>)");
+  cmd->add_option("--out", args->out, "results folder (default: out/<config name>)")
+      ->check(folder_or_nothing());
   add_build_options(*cmd, args->options, {"threads"});
   cmd->callback([args] {
     const std::string out = args->out.empty() ? default_out_dir(args->config) : args->out;

@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 
@@ -82,8 +83,14 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "only this scene (default: every scene)");
   cmd->add_option("--rays", args->rays, "only this ray type: diffuse, primary, ao (default: all)");
   cmd->add_option("--loss", args->loss, "none, huber or cauchy")->capture_default_str();
-  cmd->add_option("--loss-scale", args->loss_scale, "the robust loss's scale (0: automatic)")
-      ->capture_default_str();
+  static const BuildOption loss_scale{
+      .key = "loss_scale",
+      .kind = OptionKind::number,
+      .range = {.min = 0, .above_min = true, .zero_means = "automatic"}};
+  add_checked_option(
+      *cmd, loss_scale, [args](const OptionValue& v) { args->loss_scale = to_number(v); },
+      "the robust loss's scale, in units of m (0: automatic)")
+      ->default_str("0");
   cmd->add_flag("--no-intercept", args->no_intercept, "fit only m = k p");
   add_json_output(*cmd, args->json, "the fits");
   cmd->callback([args] {
@@ -93,6 +100,7 @@ void add_fit_command(CLI::App& app) {
     o.with_intercept = !args->no_intercept;
     nlohmann::json fits = nlohmann::json::array();
     std::size_t fitted = 0;
+    std::vector<std::string> failed;
     for (const FitGroup& g : read_fit_groups_csv(args->csv)) {
       if ((!args->scene.empty() && g.scene != args->scene) ||
           (!args->rays.empty() && g.rays != args->rays))
@@ -107,6 +115,7 @@ void add_fit_command(CLI::App& app) {
         // One population that cannot be fitted does not hide the others' fits.
         fmt::print("cannot fit: {}\n\n", e.what());
         fits.push_back({{"scene", g.scene}, {"rays", g.rays}, {"error", e.what()}});
+        failed.push_back(g.scene + " / " + g.rays);
       }
     }
     if (fitted == 0)
@@ -114,6 +123,10 @@ void add_fit_command(CLI::App& app) {
                                    args->scene.empty() ? "*" : args->scene,
                                    args->rays.empty() ? "*" : args->rays));
     if (!args->json.empty()) write_json(args->json, fits);
+    // The fits that worked are printed and written; the status still says that some did not.
+    if (!failed.empty())
+      throw InputError(fmt::format("{}: {} of {} groups could not be fitted: {}", args->csv,
+                                   failed.size(), fitted, fmt::join(failed, ", ")));
   });
 }
 

@@ -48,8 +48,12 @@ void add_metrics_command(CLI::App& app) {
   add_json_output(*cmd, args->json, "the report (keys: docs/cli.md)");
   output_path(*cmd, cmd->add_option("--epo-breakdown", args->breakdown,
                                     "write every node's EPO contribution to this CSV file"));
-  cmd->add_option("--worst", args->worst, "how many of the worst EPO nodes to list")
-      ->capture_default_str();
+  static const BuildOption worst{
+      .key = "worst", .kind = OptionKind::integer, .range = {.min = 0, .max = 1e6}};
+  add_checked_option(
+      *cmd, worst, [args](const OptionValue& v) { args->worst = std::size_t(to_number(v)); },
+      "how many of the worst EPO nodes to list")
+      ->default_str("10");
   add_tree_options(*cmd, *args, &args->alpha);
   add_ray_options(*cmd, args->rays);
   cmd->callback([args] {

@@ -23,20 +23,25 @@ std::string help_text(const BuildOption& row) {
   return fmt::format("{}: {}", users, row.help);
 }
 
-// Text that is no value of the option is a command-line error, as for any other option; a value
-// out of range is bad input, which check() reports when the tree is built.
-CLI::Validator value_check(const BuildOption& row) {
-  return CLI::Validator(
-      [&row](std::string& s) {
-        try {
-          row.parse(s);
-          return std::string();
-        } catch (const InputError& e) {
-          return std::string(e.what());
-        }
-      },
-      "");
+}  // namespace
+
+OptionValue checked_value(const BuildOption& row, const std::string& text) {
+  const OptionValue v = row.parse(text);
+  const double x = to_number(v);
+  if (row.numeric() && !row.in_range(x)) throw row.error(text, row.requirement_for(x));
+  return v;
 }
+
+CLI::Option* add_checked_option(CLI::App& cmd, const BuildOption& row,
+                                std::function<void(const OptionValue&)> set,
+                                const std::string& help) {
+  return cmd
+      .add_option_function<std::string>(
+          row.flag(), [&row, set](const std::string& s) { set(checked_value(row, s)); }, help)
+      ->type_name(row.value_name());
+}
+
+namespace {
 
 void add_table_option(CLI::App& cmd, BuildOptions& o, const BuildOption& row) {
   if (row.kind == OptionKind::flag) {
@@ -44,10 +49,8 @@ void add_table_option(CLI::App& cmd, BuildOptions& o, const BuildOption& row) {
         row.flag(), [&o, &row](std::int64_t n) { row.set(o, n > 0); }, help_text(row));
     return;
   }
-  cmd.add_option_function<std::string>(
-         row.flag(), [&o, &row](const std::string& s) { row.set_text(o, s); }, help_text(row))
-      ->check(value_check(row))
-      ->type_name(row.value_name())
+  add_checked_option(
+      cmd, row, [&o, &row](const OptionValue& v) { row.set(o, v); }, help_text(row))
       ->default_str(row.text(BuildOptions{}));
 }
 
@@ -56,9 +59,10 @@ void add_table_option(CLI::App& cmd, BuildOptions& o, const BuildOption& row) {
 void add_build_options(CLI::App& cmd, BuildOptions& o, std::optional<double>* alpha) {
   for (const BuildOption& row : build_options()) {
     if (alpha && row.key == "alpha")
-      cmd.add_option(row.flag(), *alpha,
-                     "EPO weight of the epo builder's split cost and of the predictor (default: "
-                     "each its own, docs/cli.md)");
+      add_checked_option(
+          cmd, row, [alpha](const OptionValue& v) { *alpha = to_number(v); },
+          "EPO weight of the epo builder's split cost and of the predictor (default: each its "
+          "own, docs/cli.md)");
     else
       add_table_option(cmd, o, row);
   }
@@ -129,6 +133,18 @@ void refuse_writing_over_inputs(const CLI::App& cmd) {
 
 CLI::Option* add_json_output(CLI::App& cmd, std::string& path, const std::string& what) {
   return output_path(cmd, cmd.add_option("--json", path, "also write " + what + " as JSON"));
+}
+
+CLI::Validator folder_or_nothing() {
+  return CLI::Validator(
+      [](const std::string& path) {
+        std::error_code ec;
+        const auto st = std::filesystem::status(path, ec);
+        if (std::filesystem::exists(st) && !std::filesystem::is_directory(st))
+          return fmt::format("{} exists and is not a folder", path);
+        return std::string();
+      },
+      "FOLDER");
 }
 
 CLI::Option* add_input_file(CLI::App& cmd, const std::string& name, std::string& path,

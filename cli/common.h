@@ -7,17 +7,29 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <functional>
 #include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
 
+#include "epobvh/builder/option_table.h"
 #include "epobvh/builder/options.h"
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/scene.h"
 #include "epobvh/core/scene_io.h"
 
 namespace epobvh::cli {
+
+// Every numeric or choice option, of the build table or not, is read by one rule: the text must
+// be a value of the option's kind (BuildOption::parse) within its range, else InputError
+// "option --FLAG = TEXT: must be ..." while the command line is parsed (exit status 2).
+OptionValue checked_value(const BuildOption& row, const std::string& text);
+// An option `row.flag()` whose checked value goes to `set`. `row` must outlive the command: a
+// table row, or a static row for an option of one command (--worst, --loss-scale).
+CLI::Option* add_checked_option(CLI::App& cmd, const BuildOption& row,
+                                std::function<void(const OptionValue&)> set,
+                                const std::string& help);
 
 // Every option of the table (option_table.h) as its flag. Where the command also reports the
 // predictor, --alpha goes to `alpha` instead: it then sets the builder's alpha and the
@@ -50,6 +62,9 @@ std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& parent, const 
   cmd->parse_complete_callback([cmd] { refuse_writing_over_inputs(*cmd); });
   return {cmd, std::make_shared<Args>()};
 }
+
+// For an output folder: a path that is a folder or does not exist yet.
+CLI::Validator folder_or_nothing();
 
 // A required positional argument naming a file that must exist.
 CLI::Option* add_input_file(CLI::App& cmd, const std::string& name, std::string& path,

@@ -64,7 +64,7 @@ const std::vector<BuilderInfo>& builders() {
 void check(const BuildOptions& o) {
   for (const BuildOption& row : build_options())
     if (row.numeric() && !row.in_range(to_number(row.get(o))))
-      throw row.error(row.text(o), row.requirement());
+      throw row.error(row.text(o), row.requirement_for(to_number(row.get(o))));
   if (o.min_leaf > o.max_leaf) {
     const BuildOption& min_leaf = *find_build_option("min_leaf");
     throw min_leaf.error(min_leaf.text(o),

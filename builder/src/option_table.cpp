@@ -353,6 +353,12 @@ std::string BuildOption::requirement() const {
   return fmt::format("must be {} (0: {})", in, range.zero_means);
 }
 
+std::string BuildOption::requirement_for(double v) const {
+  const std::string r = requirement();
+  if (!numeric() || std::isfinite(v)) return r;
+  return "must be finite and " + r.substr(std::string_view("must be ").size());
+}
+
 std::string BuildOption::value_name() const {
   switch (kind) {
     case OptionKind::integer:

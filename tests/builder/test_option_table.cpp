@@ -197,7 +197,7 @@ TEST(OptionTable, CheckRejectsOutOfRangeValuesOfEveryNumericRow) {
       }
       ++checked;
       EXPECT_EQ(check_error(o),
-                fmt::format("option {} = {}: {}", row.flag(), row.text(o), row.requirement()))
+                fmt::format("option {} = {}: {}", row.flag(), row.text(o), row.requirement_for(x)))
           << row.key << " = " << x;
     }
     EXPECT_FALSE(out_of_range(row).empty()) << row.key;
@@ -232,7 +232,13 @@ TEST(OptionTable, MessagesNameTheFlagAndTheRange) {
   EXPECT_EQ(check_error(o), "option --threads = -1: must be in [0, 65536] (0: all cores)");
   o = {};
   o.presplit_budget = NAN;
-  EXPECT_EQ(check_error(o), "option --presplit-budget = nan: must be in [0, 4]");
+  EXPECT_EQ(check_error(o), "option --presplit-budget = nan: must be finite and in [0, 4]");
+  o = {};
+  o.cost.c_t = INFINITY;
+  EXPECT_EQ(check_error(o), "option --ct = inf: must be finite and > 0");
+  o = {};
+  o.max_refs = -INFINITY;
+  EXPECT_EQ(check_error(o), "option --max-refs = -inf: must be finite and 0 (no cap) or in [1, 8]");
 }
 
 TEST(OptionTable, SeedTakesEvery64BitValueAndNothingElse) {

@@ -39,11 +39,10 @@ inline nlohmann::json read_json(const std::string& path) {
   return nlohmann::json::parse(in);
 }
 
-// posix_spawn, not system(): scene specs contain '?' and '&', which a shell would interpret.
-inline CliResult run_cli(const TempDir& dir, const std::vector<std::string>& args) {
+// Runs argv_s[0] with the arguments that follow. posix_spawn, not system(): scene specs contain
+// '?' and '&', which a shell would interpret.
+inline CliResult run_program(const TempDir& dir, std::vector<std::string> argv_s) {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  std::vector<std::string> argv_s{EPOBVH_CLI};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -66,6 +65,12 @@ inline CliResult run_cli(const TempDir& dir, const std::vector<std::string>& arg
   r.out = read_text(out);
   r.err = read_text(err);
   return r;
+}
+
+inline CliResult run_cli(const TempDir& dir, const std::vector<std::string>& args) {
+  std::vector<std::string> argv{EPOBVH_CLI};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_program(dir, argv);
 }
 
 // For the test's failure message: the command's output.

@@ -1,4 +1,4 @@
-// Bad input: every case exits non-zero (2 for bad input, CLI11's codes for a bad command line)
+// Bad input: every case exits non-zero (2 for bad input, 1 for a command line of the wrong shape)
 // with a message that names the problem, and never crashes.
 
 #include <filesystem>
@@ -23,10 +23,9 @@ void expect_input_error(const CliResult& r, const std::vector<std::string>& word
   for (const std::string& w : words) EXPECT_TRUE(contains(r.err, w));
 }
 
-// A command-line error in CLI11's range of exit codes (docs/cli.md).
+// A command line of the wrong shape: exit status 1 (docs/cli.md).
 void expect_usage_error(const CliResult& r, const std::vector<std::string>& words) {
-  EXPECT_GE(r.status, 105) << describe(r);
-  EXPECT_LE(r.status, 115) << describe(r);
+  EXPECT_EQ(r.status, 1) << describe(r);
   for (const std::string& w : words) EXPECT_TRUE(contains(r.err, w));
 }
 
@@ -37,7 +36,7 @@ void write_file(const std::string& path, const std::string& text) {
 TEST(CliErrors, UnknownBuilderListsTheValidOnes) {
   TempDir dir;
   const CliResult r = run_cli(dir, {"build", kRoom, "--builder", "nope", "-o", dir.file("x.bvh")});
-  expect_usage_error(r, {"nope", "sah", "sweep", "median", "embree-high"});
+  expect_input_error(r, {"--builder", "nope", "sah", "sweep", "median", "embree-high"});
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.bvh")));
 }
 

@@ -1,9 +1,10 @@
 // The build options on the command line are the option table's: every flag is in the help with
-// its default, sets its option (as the JSON reports it), and a malformed value is a usage error.
+// its default, sets its option (as the JSON reports it), and a malformed value is bad input.
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <variant>
 
 #include "cli_run.h"
@@ -82,24 +83,28 @@ TEST(CliOptions, SpatialOptionsAreDescribedWithSpatialSplitsOnly) {
       << info.out;
 }
 
-TEST(CliOptions, AValueOfAnotherKindIsAUsageErrorNamingTheFlag) {
+// A value of another kind and a value out of range are both bad input naming the flag (exit
+// status 2, docs/cli.md), found while the command line is parsed, before any work.
+TEST(CliOptions, ABadValueIsBadInputNamingTheFlag) {
   TempDir dir;
   const std::string out = dir.file("x.bvh");
   for (const std::vector<std::string>& bad : {std::vector<std::string>{"--bins", "8.5"},
                                               {"--epo-weight", "heavy"},
                                               {"--alpha", "x"},
-                                              {"--seed", "18446744073709551616"}}) {
+                                              {"--seed", "18446744073709551616"},
+                                              {"--seed", "-1"},
+                                              {"--seed", "1e3"},
+                                              {"--ct", "inf"}}) {
     std::vector<std::string> args = {"build", kRoom, "--builder", "epo", "-o", out};
     args.insert(args.end(), bad.begin(), bad.end());
     const CliResult r = run_cli(dir, args);
-    EXPECT_GE(r.status, 105) << describe(r);
-    EXPECT_LE(r.status, 115) << describe(r);
-    EXPECT_NE(r.err.find("option " + bad[0] + " = " + bad[1]), std::string::npos) << r.err;
+    EXPECT_EQ(r.status, 2) << describe(r);
+    EXPECT_NE(r.err.find("epobvh: error: option " + bad[0] + " = " + bad[1] + ": must be"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("loading"), std::string::npos) << "the scene was loaded first: " << r.err;
   }
-  // In range for its kind but not for the option: bad input, from check().
-  const CliResult r = run_cli(dir, {"build", kRoom, "--builder", "sah", "--seed", "-1", "-o", out});
-  EXPECT_EQ(r.status, 2) << describe(r);
-  EXPECT_NE(r.err.find("option --seed = -1: must be >= 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

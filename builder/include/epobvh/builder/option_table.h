@@ -82,6 +82,8 @@ struct BuildOption {
   std::string kind_requirement() const;
   // What a valid value is, for messages and docs: "must be in [1, 32]", "must be one of a, b".
   std::string requirement() const;
+  // requirement() for the value `v` that failed it: "must be finite and > 0" for NaN or inf.
+  std::string requirement_for(double v) const;
   // InputError "option --FLAG = VALUE: WHY", the form of every message about an option.
   InputError error(std::string_view value, std::string_view why) const;
   // "INT", "FLOAT", "overlap|area": the value's name in the CLI's help.

@@ -199,8 +199,8 @@ TEST(CliReliability, OutputFolderThatIsAFileIsNamed) {
   EXPECT_EQ(read_text(file), "x");
 }
 
-// The exit statuses of docs/cli.md's table, one command each, and no other status anywhere in
-// this suite's cases: 4 (internal error) has no command that reaches it.
+// docs/cli.md's table lists exactly the statuses 0-4, and a command of each kind gets its
+// status (3 in OutOfMemoryIsStatus3; 4, an internal error, has no command that reaches it).
 TEST(CliReliability, ExitStatusesAreTheDocumentedTable) {
   TempDir dir;
   std::set<int> documented;
@@ -225,7 +225,15 @@ TEST(CliReliability, ExitStatusesAreTheDocumentedTable) {
   expect_status(run_cli(dir, {"fit", csv, "--loss-scale", "abc"}), 2,
                 {"option --loss-scale = abc: must be a number"});
   expect_status(run_cli(dir, {"metrics", kRoom, "--bvh", dir.file("none.bvh")}), 2, {"none.bvh"});
-  // 2^28 primary rays need 8 GiB: beyond a 2 GiB address space, a clear out-of-memory status.
+}
+
+// 2^28 primary rays need 8 GiB: beyond a 2 GiB address space, a clear out-of-memory status.
+// AddressSanitizer reserves far more address space than that to start at all.
+TEST(CliReliability, OutOfMemoryIsStatus3) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "an address-space limit cannot be tested under AddressSanitizer";
+#endif
+  TempDir dir;
   const CliResult oom = run_program(
       dir, {"/bin/sh", "-c",
             std::string("ulimit -v 2000000; exec ") + EPOBVH_CLI + " trace '" + kRoom +

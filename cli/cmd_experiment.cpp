@@ -21,7 +21,8 @@ void add_run(CLI::App& parent) {
       "and skipped by a re-run (docs/experiments.md)");
   add_input_file(*cmd, "CONFIG", args->config, "the experiment's TOML file");
   output_folder(*cmd,
-                cmd->add_option("--out", args->out, "results folder (default: out/<config name>)"),
+                cmd->add_option("--out", args->out, "results folder (default: out/<config name>)")
+                    ->check(folder_or_nothing()),
                 experiment_outputs());
   cmd->add_flag("--force", args->force,
                 "write into a folder that holds another experiment's results (or other files), "

@@ -85,8 +85,14 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "only this scene (default: every scene)");
   cmd->add_option("--rays", args->rays, "only this ray type: diffuse, primary, ao (default: all)");
   cmd->add_option("--loss", args->loss, "none, huber or cauchy")->capture_default_str();
-  cmd->add_option("--loss-scale", args->loss_scale, "the robust loss's scale (0: automatic)")
-      ->capture_default_str();
+  static const BuildOption loss_scale{
+      .key = "loss_scale",
+      .kind = OptionKind::number,
+      .range = {.min = 0, .above_min = true, .zero_means = "automatic"}};
+  add_checked_option(
+      *cmd, loss_scale, [args](const OptionValue& v) { args->loss_scale = to_number(v); },
+      "the robust loss's scale, in units of m (0: automatic)")
+      ->default_str("0");
   cmd->add_flag("--no-intercept", args->no_intercept, "fit only m = k p");
   add_json_output(*cmd, args->json, "the fits");
   cmd->callback([args] {
@@ -97,6 +103,7 @@ void add_fit_command(CLI::App& app) {
     nlohmann::json fits = nlohmann::json::array();
     std::size_t fitted = 0;
     std::set<std::string> scenes, ray_types;  // present, for the message when none is selected
+    std::vector<std::string> failed;
     for (const FitGroup& g : read_fit_groups_csv(args->csv)) {
       scenes.insert(g.scene);
       ray_types.insert(g.rays);
@@ -113,6 +120,7 @@ void add_fit_command(CLI::App& app) {
         // One population that cannot be fitted does not hide the others' fits.
         fmt::print("cannot fit: {}\n\n", e.what());
         fits.push_back({{"scene", g.scene}, {"rays", g.rays}, {"error", e.what()}});
+        failed.push_back(g.scene + " / " + g.rays);
       }
     }
     if (fitted == 0)
@@ -121,6 +129,10 @@ void add_fit_command(CLI::App& app) {
           args->scene.empty() ? "*" : args->scene, args->rays.empty() ? "*" : args->rays,
           fmt::join(scenes, ", "), fmt::join(ray_types, ", ")));
     if (!args->json.empty()) write_json(args->json, fits);
+    // The fits that worked are printed and written; the status still says that some did not.
+    if (!failed.empty())
+      throw InputError(fmt::format("{}: {} of {} groups could not be fitted: {}", args->csv,
+                                   failed.size(), fitted, fmt::join(failed, ", ")));
   });
 }
 

@@ -40,9 +40,21 @@ void triangle_slabs3(const Triangle& t, double area, const SlabGrid* grid, Add&&
     triangle_slabs(t.v0[k], t.v1[k], t.v2[k], area, grid[k],
                    [&](int s, double a) { add(k, s, a); });
 }
+// A polygon of known area and bounds: on an axis where it lies in one slab, its area goes there
+// whole, and the fan is made only for the axes that need it.
 template <typename Add>
-void polygon_slabs3(const Polygon& p, const SlabGrid* grid, Add&& add) {
-  for (int k = 0; k < 3; ++k) polygon_slabs(p, k, grid[k], [&](int s, double a) { add(k, s, a); });
+void polygon_slabs3(const Polygon& p, double area, const Boxd& bounds, const SlabGrid* grid,
+                    Add&& add) {
+  std::optional<PolygonFan> fan;
+  for (int k = 0; k < 3; ++k) {
+    const int s0 = grid[k].slab(bounds.lo[k]);
+    if (s0 == grid[k].slab(bounds.hi[k])) {
+      add(k, s0, area);
+      continue;
+    }
+    if (!fan) fan.emplace(p);
+    polygon_slabs(*fan, k, grid[k], [&](int s, double a) { add(k, s, a); });
+  }
 }
 
 // est(T, B): T's area times the fractions of it in B's range on each axis.
@@ -104,7 +116,7 @@ EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins)
   ctx.foreign.area = s.foreign_area;
   const Boxd box(node.bounds);
   for (const ForeignTriangle& f : s.foreign)
-    polygon_slabs3(clip((*triangles)[f.tri], box), ctx.grid,
+    polygon_slabs3(clip((*triangles)[f.tri], box), f.area, Boxd(f.piece), ctx.grid,
                    [&](int k, int i, double a) { ctx.foreign.v[std::size_t(k * ctx.h + i)] += a; });
   return ctx;
 }
@@ -120,6 +132,7 @@ EpoItem EpoCost::measure(const Context& ctx, const Reference& r) const {
   const bool whole = unique_refs || r.bounds.contains(t.bounds());
   Polygon piece;
   if (!whole) piece = clip(t, Boxd(r.bounds));
+  std::optional<PolygonFan> fan;
   item.area = whole ? (*areas)[r.tri] : piece.area();
   if (!(item.area > 0)) return item;
   for (int k = 0; k < 3; ++k) {
@@ -136,7 +149,7 @@ EpoItem EpoCost::measure(const Context& ctx, const Reference& r) const {
     if (whole)
       triangle_slabs(t.v0[k], t.v1[k], t.v2[k], item.area, ctx.grid[k], add);
     else
-      polygon_slabs(piece, k, ctx.grid[k], add);
+      polygon_slabs(fan ? *fan : fan.emplace(piece), k, ctx.grid[k], add);
   }
   return item;
 }
@@ -237,13 +250,13 @@ bool add_contained(const Triangle* triangles, const Candidate& c, int h, const S
 
 // Adds the piece of triangle t (candidate c) inside the child's box to the foreign list, clipping
 // it, if it has area.
-void add_clipped(const Triangle& t, const Candidate& c, const Boxf& child, int h,
+void add_clipped(const Triangle& t, double t_area, const Candidate& c, const Boxf& child, int h,
                  const SlabGrid* grid, ForeignPart& out) {
   const Boxf tb = t.bounds();
   if (!tb.overlaps(child) || !may_have_area(tb, child)) return;
   auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
   if (child.contains(tb)) {
-    const double a = t.area();
+    const double a = t_area;
     if (!(a > 0)) return;
     out.list.push_back({c.tri, true, a, tb});
     if (h > 0) triangle_slabs3(t, a, grid, add);
@@ -252,8 +265,9 @@ void add_clipped(const Triangle& t, const Candidate& c, const Boxf& child, int h
   const Polygon p = clip(t, Boxd(child));
   const double a = p.area();
   if (!(a > 0)) return;
-  out.list.push_back({c.tri, false, a, round_outward(p.bounds())});
-  if (h > 0) polygon_slabs3(p, grid, add);
+  const Boxd bounds = p.bounds();
+  out.list.push_back({c.tri, false, a, round_outward(bounds)});
+  if (h > 0) polygon_slabs3(p, a, bounds, grid, add);
 }
 
 }  // namespace
@@ -274,7 +288,7 @@ EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector
       const Candidate& c = cand[i];
       const bool inside = !c.piece.empty() && c.area > 0 && child.bounds.contains(c.piece);
       if (!inside || !add_contained(triangles.data(), c, h, grid, out))
-        add_clipped(triangles[c.tri], c, child.bounds, h, grid, out);
+        add_clipped(triangles[c.tri], areas[c.tri], c, child.bounds, h, grid, out);
     }
     return out;
   };

@@ -15,7 +15,8 @@ namespace epobvh {
 // What the builder knew about the EPO of the tree it built, per node (by index in Bvh::nodes) and
 // summed with the weights of metrics/epo.h (C_n = c_t or c_i |n|, divided by A_P).
 struct EpoBuildStats {
-  // Area((S \ Q(n)) ∩ B_n) from the foreign lists the recursion handed down: exact.
+  // Area((S \ Q(n)) ∩ B_n) from the foreign lists the recursion handed down: exact, for the
+  // nodes of at least epo_min_refs references (0 for the others, which carry no list).
   std::vector<double> node_area;
   // The same area as the split search estimated it when it chose the split that made n (the
   // root's is 0; a node made by the median fallback has its exact value).

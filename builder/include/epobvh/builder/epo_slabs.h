@@ -11,7 +11,9 @@
 // such triangles.
 
 #include <algorithm>
+#include <array>
 #include <span>
+#include <tuple>
 
 #include "epobvh/core/clip.h"
 
@@ -57,14 +59,30 @@ void triangle_slabs(double xa, double xb, double xc, double area, const SlabGrid
   add(s1, area * (1.0 - below));
 }
 
-// The same for a convex polygon (a triangle clipped to a box), fanned from its first corner.
+// A convex polygon (a triangle clipped to a box) as the fan of triangles from its first corner,
+// with their areas, computed once for the three axes.
+struct PolygonFan {
+  const Polygon& p;
+  std::array<double, std::tuple_size_v<decltype(Polygon::v)> - 2> area{};
+
+  explicit PolygonFan(const Polygon& poly) : p(poly) {
+    for (int i = 1; i + 1 < p.n; ++i)
+      area[std::size_t(i - 1)] = 0.5 * length(cross(p.v[i] - p.v[0], p.v[i + 1] - p.v[0]));
+  }
+};
+
+// The same as triangle_slabs for a convex polygon.
+template <typename Add>
+void polygon_slabs(const PolygonFan& f, int axis, const SlabGrid& grid, Add&& add) {
+  const Polygon& p = f.p;
+  for (int i = 1; i + 1 < p.n; ++i) {
+    const double area = f.area[std::size_t(i - 1)];
+    if (area > 0) triangle_slabs(p.v[0][axis], p.v[i][axis], p.v[i + 1][axis], area, grid, add);
+  }
+}
 template <typename Add>
 void polygon_slabs(const Polygon& p, int axis, const SlabGrid& grid, Add&& add) {
-  for (int i = 1; i + 1 < p.n; ++i) {
-    const Vec3d &a = p.v[0], &b = p.v[i], &c = p.v[i + 1];
-    const double area = 0.5 * length(cross(b - a, c - a));
-    if (area > 0) triangle_slabs(a[axis], b[axis], c[axis], area, grid, add);
-  }
+  polygon_slabs(PolygonFan(p), axis, grid, add);
 }
 
 // Area of histogram `h` (over `grid`) inside [lo, hi], the partial slabs linearly interpolated.

@@ -8,6 +8,7 @@
 #include "epobvh/builder/epo_builder.h"
 #include "epobvh/builder/option_table.h"
 #include "epobvh/builder/sah_builders.h"
+#include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 
@@ -72,10 +73,23 @@ void check(const BuildOptions& o) {
   }
 }
 
+// The loaders hold scenes to the coordinate range; a library caller may not have used them, and
+// beyond it box areas overflow and every cost is NaN.
+void check(const std::vector<Triangle>& triangles) {
+  if (triangles.empty()) throw InputError("cannot build a tree over an empty scene");
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (const Vec3f& v : {triangles[i].v0, triangles[i].v1, triangles[i].v2})
+      if (!within(v, kMaxSceneCoordinate))
+        throw InputError(fmt::format(
+            "triangle {} (0-based): vertex {} is not finite or outside the coordinate range "
+            "|x| <= {:g} (docs/formats.md)",
+            i, point_text(v), kMaxSceneCoordinate));
+}
+
 Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,
           const BuildOptions& options) {
   check(options);
-  if (triangles.empty()) throw InputError("cannot build a tree over an empty scene");
+  check(triangles);
   for (const Entry& e : registry()) {
     if (e.info.name != builder) continue;
     ThreadLimit limit(options.threads);

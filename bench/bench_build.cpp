@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.h"
 #include "bench_config.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/core/error.h"
@@ -39,25 +40,19 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw epobvh::InputError(fmt::format("option {} needs a value", arg));
-      return argv[++i];
-    };
-    if (arg == "--runs")
-      a.runs = std::max(1, std::atoi(value().c_str()));
-    else if (arg == "--threads")
-      a.threads = std::atoi(value().c_str());
-    else if (arg == "--scenes")
-      a.scenes = value();
-    else if (arg == "--sanmiguel")
-      a.sanmiguel = true;
-    else if (arg == "--config")
-      a.configs.push_back(value());
-    else
-      throw epobvh::InputError(fmt::format("unknown option {}", arg));
-  }
+  CLI::App app{"Build time of our builders against Embree's, ratios in one run (docs/results.md)",
+               "bench_build"};
+  app.add_option("--runs", a.runs, "runs per builder, interleaved; the median is reported")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--threads", a.threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--scenes", a.scenes, "the folder of the shared scenes");
+  app.add_flag("--sanmiguel", a.sanmiguel, "also sanmiguel_partial");
+  epobvh::bench::add_repeated(app, "--config", a.configs,
+                              "a builder, or BUILDER:KEY=VALUE,... (repeatable; default: "
+                              "embree-medium, sah, sweep, sbvh, epo, epo:spatial_splits=true, "
+                              "embree-high)");
+  epobvh::bench::parse_or_exit(app, argc, argv);
   if (a.configs.empty())
     a.configs = {"embree-medium",           "sah",        "sweep", "sbvh", "epo",
                  "epo:spatial_splits=true", "embree-high"};

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
@@ -97,17 +98,14 @@ int main(int argc, char** argv) {
   bool high = false;
   int repeat = 3;
   std::vector<std::string> scenes;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--scenes" && i + 1 < argc)
-      dir = argv[++i];
-    else if (a == "--high")
-      high = true;
-    else if (a == "--repeat" && i + 1 < argc)
-      repeat = std::max(1, std::atoi(argv[++i]));
-    else
-      scenes.push_back(a);
-  }
+  CLI::App app{"Exact EPO: values and time, 1 and 2 threads (docs/benchmarks.md)", "bench_epo"};
+  app.add_option("--scenes", dir, "the folder of the shared scenes");
+  app.add_flag("--high", high, "also the EPO of Embree HIGH trees");
+  app.add_option("--repeat", repeat, "runs; the best is reported")->check(CLI::PositiveNumber);
+  app.add_option("scenes", scenes,
+                 "shared scene names (default: bunny sibenik conference sponza_dabrovic "
+                 "sanmiguel_partial)");
+  epobvh::bench::parse_or_exit(app, argc, argv);
   if (scenes.empty())
     scenes = {"bunny", "sibenik", "conference", "sponza_dabrovic", "sanmiguel_partial"};
   fmt::print(

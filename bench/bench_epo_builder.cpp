@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.h"
 #include "bench_config.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/epo_builder.h"
@@ -45,17 +46,18 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "--threads" && i + 1 < argc)
-      a.threads = std::stoi(argv[++i]);
-    else if (s == "--rays" && i + 1 < argc)
-      a.rays = std::stoull(argv[++i]);
-    else if (s == "--config" && i + 1 < argc)
-      a.configs.push_back(argv[++i]);
-    else
-      a.scenes.push_back(s);
-  }
+  CLI::App app{"The epo builder beside the baselines on the same scenes and rays (docs/results.md)",
+               "bench_epo_builder"};
+  app.add_option("--threads", a.threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rays", a.rays, "diffuse and primary rays per scene")
+      ->check(CLI::PositiveNumber);
+  bench::add_repeated(app, "--config", a.configs,
+                      "a builder, or BUILDER:KEY=VALUE,... with the option table's keys "
+                      "(repeatable; default: sah, sweep, embree-medium, embree-high, epo at "
+                      "alpha 0.25, 0.5, 0.75)");
+  app.add_option("scenes", a.scenes, "scene files or builtin: specs (default: builtin:room)");
+  bench::parse_or_exit(app, argc, argv);
   if (a.configs.empty())
     a.configs = {"sah",           "sweep",         "embree-medium", "embree-high", "epo:alpha=0.25",
                  "epo:alpha=0.5", "epo:alpha=0.75"};

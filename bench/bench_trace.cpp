@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
@@ -35,17 +36,16 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "--threads" && i + 1 < argc)
-      a.threads = std::stoi(argv[++i]);
-    else if (s == "--rays" && i + 1 < argc)
-      a.rays = std::stoull(argv[++i]);
-    else if (s == "--repeat" && i + 1 < argc)
-      a.repeat = std::stoi(argv[++i]);
-    else
-      a.scenes.push_back(s);
-  }
+  CLI::App app{"The counting traversal beside Embree's rtcIntersect1 (docs/benchmarks.md)",
+               "bench_trace"};
+  app.add_option("--threads", a.threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rays", a.rays, "rays per scene")->check(CLI::PositiveNumber);
+  app.add_option("--repeat", a.repeat, "runs; the best is reported")->check(CLI::PositiveNumber);
+  app.add_option("scenes", a.scenes,
+                 "scene files or builtin: specs (default: builtin:room and the shared scenes "
+                 "but sanmiguel_partial)");
+  bench::parse_or_exit(app, argc, argv);
   if (a.scenes.empty()) {
     a.scenes.push_back("builtin:room");
     // EPOBVH_SCENES, else the configured default: ../shared/scenes beside the repository.

@@ -8,7 +8,7 @@ namespace epobvh::builtin {
 
 namespace {
 
-constexpr double kSide = 10.0;  // both scenes fill the cube [0, kSide]^3
+constexpr double kSide = 10.0;  // both scenes centre their triangles in the cube [0, kSide]^3
 
 Vec3d in_cube(Rng& r) { return {r.uniform(0, kSide), r.uniform(0, kSide), r.uniform(0, kSide)}; }
 

@@ -90,9 +90,9 @@ void add_metrics_command(CLI::App& app) {
     write_json(args->json, {{"scene", to_json(scene, summarize(scene))},
                             {"tree",
                              {{"description", tree.description},
-                              {"builder", args->builder},
+                              {"builder", tree.builder},
                               {"bvh_file", args->bvh},
-                              {"options", to_json(args->build)},
+                              {"options", tree.options ? to_json(*tree.options) : nullptr},
                               {"build_seconds", tree.build_seconds}}},
                             {"metrics", metrics},
                             {"rays", to_json(measured)}});

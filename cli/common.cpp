@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "epobvh/builder/build.h"
@@ -285,6 +287,8 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
     t.bvh = build(scene.triangles, builder, o);
     t.build_seconds = s.seconds();
     t.description = describe(builder, o);
+    t.builder = builder;
+    t.options = o;
     return t;
   }
   BvhFile f = staged("reading " + bvh_path, [&] { return read_bvh(bvh_path); });
@@ -298,7 +302,29 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
     throw InputError(fmt::format("{}: invalid tree: {}", bvh_path, fmt::join(errors, "; ")));
   t.bvh = std::move(f.bvh);
   t.description = f.builder;
+  if (auto d = parse_description(f.builder)) {
+    t.builder = d->first;
+    t.options = d->second;
+  }
   return t;
+}
+
+std::optional<std::pair<std::string, BuildOptions>> parse_description(const std::string& text) {
+  std::istringstream in(text);
+  std::pair<std::string, BuildOptions> d;
+  if (!(in >> d.first)) return std::nullopt;
+  for (std::string word; in >> word;) {
+    const std::size_t eq = word.find('=');
+    const BuildOption* row =
+        eq == std::string::npos ? nullptr : find_build_option(std::string_view(word).substr(0, eq));
+    if (!row) return std::nullopt;
+    try {
+      row->set_text(d.second, std::string_view(word).substr(eq + 1));
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  }
+  return d;
 }
 
 Stage::Stage(std::string what) : what_(std::move(what)), start_(std::chrono::steady_clock::now()) {

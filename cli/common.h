@@ -103,7 +103,11 @@ Scene load(const std::string& spec, const LoadOptions& o);
 // scene (same fingerprint) and to pass the validator.
 struct Tree {
   Bvh bvh;
-  std::string description;   // builder and options, or the file and the builder it records
+  std::string description;  // builder and options, or the file and the builder it records
+  // The builder and options that made it: given, or read back from a file's description (empty
+  // where a description does not parse, as one written by another program).
+  std::string builder;
+  std::optional<BuildOptions> options;
   double build_seconds = 0;  // 0 when read from a file
 };
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,
@@ -112,6 +116,9 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
 // "sah max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1": the builder and the options that shape its
 // tree, in the table's order (docs/cli.md).
 std::string describe(const std::string& builder, const BuildOptions& o);
+// describe()'s inverse: the builder and the options (the others at their defaults); nullopt
+// for text that is not such a description.
+std::optional<std::pair<std::string, BuildOptions>> parse_description(const std::string& text);
 
 // A progress line on stderr: "epobvh: <what> ..." then "done in 1.23 s" when it finishes.
 class Stage {

@@ -54,6 +54,9 @@ TEST(CliMetrics, BuildInfoMetricsRoundTripAgreeOnSah) {
   EXPECT_EQ(jf["tree"]["bvh_file"], bvh);
   EXPECT_EQ(jb["tree"]["builder"], "sah");
   EXPECT_EQ(jb["tree"]["options"]["max_leaf"], 6);
+  // A tree read from a file reports the options it was built with, not the command's defaults.
+  EXPECT_EQ(jf["tree"]["builder"], "sah");
+  EXPECT_EQ(jf["tree"]["options"], jb["tree"]["options"]);
 }
 
 TEST(CliMetrics, JsonHasTheDocumentedKeys) {

@@ -4,12 +4,13 @@
 #include "common.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/metrics/sah.h"
+#include "json.h"
 
 namespace epobvh::cli {
 
 void add_build_command(CLI::App& app) {
   struct Args : TreeArgs {
-    std::string spec, builder, out;
+    std::string spec, builder, out, json;
   };
   auto [cmd, args] = add_command<Args>(app, "build", "build a tree and write it as a .bvh file");
   add_scene_argument(*cmd, args->spec);
@@ -18,6 +19,7 @@ void add_build_command(CLI::App& app) {
       *cmd, cmd->add_option("-o,--output", args->out, "the .bvh file to write (docs/bvh-format.md)")
                 ->required());
   add_tree_options(*cmd, *args);
+  add_json_output(*cmd, args->json, "the tree's summary (keys: docs/cli.md)");
   cmd->callback([args] {
     const Scene scene = load(args->spec, args->load);
     const Tree tree = get_tree(scene, args->builder, "", args->build);
@@ -25,6 +27,13 @@ void add_build_command(CLI::App& app) {
     const TreeStats st = tree_stats(tree.bvh, args->build.cost);
     fmt::print("{}: {} nodes, {} leaves, {} references, SAH {:.4f}, built in {:.3f} s\n", args->out,
                st.nodes, st.leaves, st.refs, st.sah, tree.build_seconds);
+    if (!args->json.empty())
+      write_json(args->json, {{"bvh_file", args->out},
+                              {"description", tree.description},
+                              {"builder", tree.builder},
+                              {"options", to_json(*tree.options)},
+                              {"build_seconds", tree.build_seconds},
+                              {"tree", to_json(st)}});
   });
 }
 

@@ -4,17 +4,19 @@
 #include "common.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/metrics/sah.h"
+#include "json.h"
 
 namespace epobvh::cli {
 
 void add_info_command(CLI::App& app) {
   struct Args {
-    std::string path;
+    std::string path, json;
     BuildOptions options;  // only the costs: --ct, --ci
   };
   auto [cmd, args] = add_command<Args>(app, "info", "print the summary of a .bvh file");
   cmd->add_option("BVH", args->path, "a .bvh file")->required();
   add_build_options(*cmd, args->options, {"ct", "ci"});
+  add_json_output(*cmd, args->json, "the summary (keys: docs/cli.md)");
   cmd->callback([args] {
     const BvhFile f = read_bvh(args->path);
     const CostConstants& cost = args->options.cost;
@@ -32,6 +34,12 @@ void add_info_command(CLI::App& app) {
     for (std::size_t k = 1; k < st.leaf_sizes.size(); ++k)
       if (st.leaf_sizes[k]) fmt::print(" {}:{}", k, st.leaf_sizes[k]);
     fmt::print("\n");
+    if (!args->json.empty())
+      write_json(args->json, {{"bvh_file", args->path},
+                              {"description", f.builder},
+                              {"scene_fingerprint", fmt::format("{:016x}", f.scene_fingerprint)},
+                              {"triangles", f.bvh.triangle_count},
+                              {"tree", to_json(st)}});
   });
 }
 

@@ -2,17 +2,19 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 
 namespace epobvh::cli {
 
 void add_scene_command(CLI::App& app) {
   struct Args {
-    std::string spec;
+    std::string spec, json;
     LoadOptions load;
   };
   auto [cmd, args] = add_command<Args>(app, "scene", "load a scene and print its summary");
   add_scene_argument(*cmd, args->spec);
   add_load_options(*cmd, args->load);
+  add_json_output(*cmd, args->json, "the summary (keys: docs/cli.md)");
   cmd->callback([args] {
     const Scene s = load(args->spec, args->load);
     const SceneSummary sum = summarize(s);
@@ -24,6 +26,7 @@ void add_scene_command(CLI::App& app) {
     fmt::print("bounds       ({}, {}, {}) - ({}, {}, {})\n", sum.bounds.lo.x, sum.bounds.lo.y,
                sum.bounds.lo.z, sum.bounds.hi.x, sum.bounds.hi.y, sum.bounds.hi.z);
     fmt::print("surface area {:.6g}\n", sum.surface_area);
+    if (!args->json.empty()) write_json(args->json, {{"scene", to_json(s, sum)}});
   });
 }
 

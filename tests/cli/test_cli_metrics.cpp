@@ -59,6 +59,33 @@ TEST(CliMetrics, BuildInfoMetricsRoundTripAgreeOnSah) {
   EXPECT_EQ(jf["tree"]["options"], jb["tree"]["options"]);
 }
 
+// scene, build and info write what they print as JSON: checked against the scene loaded and the
+// tree read back and measured here.
+TEST(CliMetrics, SceneBuildAndInfoWriteJson) {
+  TempDir dir;
+  const std::string bvh = dir.file("t.bvh"), sj = dir.file("s.json"), bj = dir.file("b.json"),
+                    ij = dir.file("i.json");
+  ASSERT_EQ(run_cli(dir, {"scene", kRoom, "--json", sj}).status, 0);
+  ASSERT_EQ(
+      run_cli(dir, {"build", kRoom, "--builder", "sah", "--max-leaf", "6", "-o", bvh, "--json", bj})
+          .status,
+      0);
+  ASSERT_EQ(run_cli(dir, {"info", bvh, "--ct", "1.5", "--json", ij}).status, 0);
+  const Scene scene = load_scene(kRoom);
+  const BvhFile file = read_bvh(bvh);
+  const nlohmann::json s = read_json(sj), b = read_json(bj), i = read_json(ij);
+  EXPECT_EQ(s["scene"]["triangles"].get<std::size_t>(), scene.triangles.size());
+  EXPECT_NEAR(s["scene"]["surface_area"].get<double>(), total_area(scene.triangles),
+              1e-9 * total_area(scene.triangles));
+  EXPECT_DOUBLE_EQ(b["tree"]["sah"].get<double>(), sah(file.bvh, CostConstants{1.2, 1.0}));
+  EXPECT_EQ(b["tree"]["nodes"].get<std::size_t>(), file.bvh.nodes.size());
+  EXPECT_EQ(b["options"]["max_leaf"], 6);
+  EXPECT_EQ(b["description"], file.builder);
+  EXPECT_DOUBLE_EQ(i["tree"]["sah"].get<double>(), sah(file.bvh, CostConstants{1.5, 1.0}));
+  EXPECT_EQ(i["description"], file.builder);
+  EXPECT_EQ(i["triangles"].get<std::size_t>(), scene.triangles.size());
+}
+
 TEST(CliMetrics, JsonHasTheDocumentedKeys) {
   TempDir dir;
   const std::string json = dir.file("m.json");

@@ -36,22 +36,27 @@ void add_compare_command(CLI::App& app) {
   cmd->callback([args] {
     ThreadLimit threads(args->build.threads);
     nlohmann::json rows = nlohmann::json::array();
-    fmt::print("| scene | triangles | builder | SAH | nodes | leaves | references | build s |\n");
-    fmt::print("|---|---:|---|---:|---:|---:|---:|---:|\n");
+    MetricsOptions mo;
+    mo.cost = args->build.cost;
+    fmt::print(
+        "| scene | triangles | builder | SAH | EPO | p({}) | nodes | leaves | references | "
+        "build s |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n",
+        mo.alpha);
     for (const std::string& spec : args->scenes) {
       const Scene scene = load(spec, args->load);
       for (const std::string& b : args->builders) {
         const Tree tree = get_tree(scene, b, "", args->build);
-        const TreeStats st = tree_stats(tree.bvh, args->build.cost);
-        fmt::print("| {} | {} | {} | {:.3f} | {} | {} | {} | {:.3f} |\n", spec,
-                   scene.triangles.size(), b, st.sah, st.nodes, st.leaves, st.refs,
-                   tree.build_seconds);
+        const MetricsReport r = metrics_report(tree.bvh, scene.triangles, mo);
+        const TreeStats& st = r.stats;
+        fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {} | {:.3f} |\n", spec,
+                   scene.triangles.size(), b, st.sah, r.epo.epo, r.predictor, st.nodes, st.leaves,
+                   st.refs, tree.build_seconds);
         std::fflush(stdout);
         rows.push_back({{"scene", spec},
                         {"triangles", scene.triangles.size()},
                         {"builder", b},
                         {"build_seconds", tree.build_seconds},
-                        {"metrics", to_json(st)}});
+                        {"metrics", to_json(r)}});
       }
     }
     if (!args->json.empty())

@@ -81,12 +81,7 @@ void add_metrics_command(CLI::App& app) {
       print_ray_stats(measured);
     }
     if (args->json.empty()) return;
-    nlohmann::json metrics = to_json(r.stats);
-    metrics["epo"] = to_json(r.epo);
-    metrics["alpha"] = r.alpha;
-    metrics["predictor"] = r.predictor;
-    metrics["sah_seconds"] = r.sah_seconds;
-    metrics["epo_seconds"] = r.epo_seconds;
+    const nlohmann::json metrics = to_json(r);
     write_json(args->json, {{"scene", to_json(scene, summarize(scene))},
                             {"tree",
                              {{"description", tree.description},

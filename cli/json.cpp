@@ -45,6 +45,16 @@ nlohmann::json to_json(const BuildOptions& options) {
 
 nlohmann::json to_json(const TreeStats& st) { return nlohmann::json(st); }
 
+nlohmann::json to_json(const MetricsReport& r) {
+  nlohmann::json j = to_json(r.stats);
+  j["epo"] = to_json(r.epo);
+  j["alpha"] = r.alpha;
+  j["predictor"] = r.predictor;
+  j["sah_seconds"] = r.sah_seconds;
+  j["epo_seconds"] = r.epo_seconds;
+  return j;
+}
+
 nlohmann::json to_json(const EpoResult& e) {
   nlohmann::json depth = nlohmann::json::array();
   for (const EpoDepth& d : e.by_depth) depth.push_back({{"inner", d.inner}, {"leaves", d.leaves}});

@@ -15,6 +15,8 @@ nlohmann::json to_json(const Scene& scene, const SceneSummary& summary);
 nlohmann::json to_json(const BuildOptions& o);
 nlohmann::json to_json(const TreeStats& st);
 nlohmann::json to_json(const EpoResult& epo);
+// The tree's statistics with `epo`, `alpha`, `predictor` and the timings: `metrics`' object.
+nlohmann::json to_json(const MetricsReport& r);
 nlohmann::json to_json(const RayTypeStats& st);
 nlohmann::json to_json(const std::vector<RayTypeStats>& sets);
 

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "cli_run.h"
+#include "epobvh/builder/build.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/epo.h"
@@ -84,6 +85,25 @@ TEST(CliMetrics, SceneBuildAndInfoWriteJson) {
   EXPECT_DOUBLE_EQ(i["tree"]["sah"].get<double>(), sah(file.bvh, CostConstants{1.5, 1.0}));
   EXPECT_EQ(i["description"], file.builder);
   EXPECT_EQ(i["triangles"].get<std::size_t>(), scene.triangles.size());
+}
+
+// compare's rows carry the metrics of `metrics`: SAH, exact EPO and the predictor, checked against
+// the library on the same builders' trees.
+TEST(CliMetrics, CompareRowsCarryEpoAndThePredictor) {
+  TempDir dir;
+  const std::string json = dir.file("c.json");
+  const CliResult c = run_cli(dir, {"compare", kRoom, "--builders", "sah,median", "--json", json});
+  ASSERT_EQ(c.status, 0) << describe(c);
+  const Scene scene = load_scene(kRoom);
+  const nlohmann::json rows = read_json(json)["rows"];
+  ASSERT_EQ(rows.size(), 2u);
+  for (const nlohmann::json& row : rows) {
+    const Bvh bvh = build(scene.triangles, row["builder"].get<std::string>(), BuildOptions{});
+    const double s = sah(bvh, CostConstants{}), e = epo(bvh, scene.triangles).epo;
+    EXPECT_NEAR(row["metrics"]["sah"].get<double>(), s, 1e-9 * s);
+    EXPECT_NEAR(row["metrics"]["epo"]["epo"].get<double>(), e, 1e-9 * e);
+    EXPECT_NEAR(row["metrics"]["predictor"].get<double>(), 0.29 * s + 0.71 * e, 1e-9 * s);
+  }
 }
 
 TEST(CliMetrics, JsonHasTheDocumentedKeys) {

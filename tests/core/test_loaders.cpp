@@ -121,6 +121,29 @@ TEST(ObjLoader, CornerFormsPolygonsNegativeAndForwardIndices) {
   EXPECT_EQ(s.name, path);
 }
 
+// A written scene reads back to the same triangles, bit for bit and in order, in both formats:
+// the readers are the independent check of the writers. Zero-area triangles are kept on both
+// sides, and a slivers scene has coordinates of every magnitude.
+TEST(SceneWriter, PlyAndObjReadBackToTheSameTriangles) {
+  TempDir dir;
+  std::vector<Triangle> t = make_builtin({"slivers", 300, 4});
+  t.push_back(tri(P0, P1, P0));  // zero area
+  t.push_back(tri(Vec3f(1e-30f, -3.4e12f / 4, 0.1f), P1, P2));
+  LoadOptions keep;
+  keep.keep_degenerate = true;
+  for (const char* name : {"s.ply", "s.obj"}) {
+    write_scene(dir.file(name), t);
+    const Scene back = load_scene(dir.file(name), keep);
+    ASSERT_EQ(back.triangles.size(), t.size()) << name;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      EXPECT_EQ(back.triangles[i].v0, t[i].v0) << name << " " << i;
+      EXPECT_EQ(back.triangles[i].v1, t[i].v1) << name << " " << i;
+      EXPECT_EQ(back.triangles[i].v2, t[i].v2) << name << " " << i;
+    }
+  }
+  EXPECT_THROW(write_scene(dir.file("s.stl"), t), InputError);
+}
+
 // A byte order mark before the first vertex: the vertex is read, and the face is the triangle.
 TEST(ObjLoader, ByteOrderMarkIsSkipped) {
   TempDir dir;

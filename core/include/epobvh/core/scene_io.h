@@ -4,6 +4,7 @@
 // (.obj.gz, .ply.gz), and the procedural built-in scenes ("builtin:room?tris=200000&seed=1").
 
 #include <string>
+#include <vector>
 
 #include "epobvh/core/scene.h"
 
@@ -23,5 +24,11 @@ struct LoadOptions {
 // Warnings (degenerate triangles dropped or kept, trailing data ignored) go to
 // Scene::report.warnings, each naming the file and the first offending line, face or byte.
 Scene load_scene(const std::string& spec, const LoadOptions& options = {});
+
+// Writes the triangles, for other tools to read, by the path's extension: .ply (binary little
+// endian, three vertices per triangle, the floats exactly) or .obj (text, every float in 9
+// significant digits, which read back to the same float). load_scene reads either back to the
+// same triangles in the same order. Throws InputError for another extension or a failed write.
+void write_scene(const std::string& path, const std::vector<Triangle>& triangles);
 
 }  // namespace epobvh

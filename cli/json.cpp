@@ -11,8 +11,9 @@
 namespace epobvh {
 
 // The JSON keys of a tree's statistics are its fields' names.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SahDepth, inner, leaves)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TreeStats, sah, nodes, inner, leaves, refs, max_depth,
-                                   mean_leaf_depth, leaf_sizes)
+                                   mean_leaf_depth, leaf_sizes, sah_by_depth)
 
 }  // namespace epobvh
 

@@ -85,6 +85,19 @@ TEST(Sah, TreeStatsCountsAndHistogram) {
   EXPECT_EQ(t.leaf_sizes, (std::vector<std::uint64_t>{0, 1, 1}));
 }
 
+// By depth, from the node table above: depth 0 the root, 1.2 * 30 / 30; depth 1 node 2 inner
+// (1.2 * 14 / 30) and node 1 a leaf (6 / 30); depth 2 the two leaves (12 / 30).
+TEST(Sah, ByDepthIsTheHandComputedSplit) {
+  const TreeStats s = tree_stats(three_leaves(), {1.2, 1.0});
+  ASSERT_EQ(s.sah_by_depth.size(), 3u);
+  EXPECT_NEAR(s.sah_by_depth[0].inner, 1.2, 1e-12);
+  EXPECT_EQ(s.sah_by_depth[0].leaves, 0.0);
+  EXPECT_NEAR(s.sah_by_depth[1].inner, 1.2 * 14 / 30, 1e-12);
+  EXPECT_NEAR(s.sah_by_depth[1].leaves, 6.0 / 30, 1e-12);
+  EXPECT_EQ(s.sah_by_depth[2].inner, 0.0);
+  EXPECT_NEAR(s.sah_by_depth[2].leaves, 12.0 / 30, 1e-12);
+}
+
 // Whether the infinite line o + t d meets box b (slabs).
 bool line_hits(const Vec3d& o, const Vec3d& d, const Boxf& b) {
   double t0 = -INFINITY, t1 = INFINITY;

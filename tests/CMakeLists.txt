@@ -33,11 +33,17 @@ if(TARGET test_cli)
   add_dependencies(test_cli epobvh_cli)
 endif()
 
-# The exact-arithmetic checks of the clipping kernel (issue 3) need CGAL.
+# The exact-arithmetic checks of the clipping kernel need CGAL.
 find_package(CGAL QUIET)
 if(TARGET test_metrics AND CGAL_FOUND)
   target_link_libraries(test_metrics PRIVATE CGAL::CGAL)
 endif()
+
+# Every command block the docs mark runnable ("```sh test"), run against the built program.
+add_test(NAME doc_blocks
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_blocks.py ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(doc_blocks PROPERTIES LABELS docs TIMEOUT 900)
 
 # A project outside this tree finds the installed package and links epobvh::epobvh. It is built
 # with this build's flags: a consumer of sanitized libraries links the sanitizers' runtime too.

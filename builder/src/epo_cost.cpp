@@ -1,7 +1,6 @@
 #include "epobvh/builder/epo_cost.h"
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 
@@ -73,12 +72,10 @@ double estimate(const EpoBin& x, const SlabGrid* grid, const Boxf& b) {
   double est =
       slab_range({x.slabs.v.data(), std::size_t(grid[a].slabs)}, grid[a], b.lo[a], b.hi[a]);
   for (int k = 0; k < 3; ++k) {
-    const double w = double(x.box.hi[k]) - double(x.box.lo[k]);
-    if (k != a && w > 0)
-      est *= std::clamp((std::min(double(b.hi[k]), double(x.box.hi[k])) -
-                         std::max(double(b.lo[k]), double(x.box.lo[k]))) /
-                            w,
-                        0.0, 1.0);
+    const double lo = x.box.lo[k], hi = x.box.hi[k];
+    if (k == a || !(hi > lo)) continue;
+    const double inside = std::min(double(b.hi[k]), hi) - std::max(double(b.lo[k]), lo);
+    est *= std::clamp(inside / (hi - lo), 0.0, 1.0);
   }
   return est;
 }

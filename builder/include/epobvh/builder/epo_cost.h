@@ -11,9 +11,9 @@
 // has histograms on all three axes; a side has one on the axis of its split only, where the
 // overlap B_L ∩ B_R is a thin slab and the spread matters most, and is taken as even over its box
 // on the other two (which keeps a bin a third of the size and its sums a third of the work).
-// A_root and A_P are
-// the predictor's normalisations (metrics/predictor.h), so alpha means the predictor's. The cost is
-// computed times A_root: with alpha = 0 it is SahCost's value to the bit (docs/builder.md).
+// A_root and A_P are the predictor's normalisations (metrics/predictor.h), so alpha means the
+// predictor's. The cost is computed times A_root: with alpha = 0 it is SahCost's value to the bit
+// (docs/builder.md).
 //
 // The per-node state is the foreign list: the triangles outside Q(n) with a piece of positive area
 // in B_n, and that area. A child's list is built exactly from its parent's plus the sibling's

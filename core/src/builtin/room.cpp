@@ -257,7 +257,8 @@ std::vector<Triangle> tilted(std::size_t tris, std::uint64_t seed) {
   auto turn = [](double q) { return std::pair{(1 - q * q) / (1 + q * q), 2 * q / (1 + q * q)}; };
   const auto [cx, sx] = turn(0.2217);
   const auto [cz, sz] = turn(0.2679);
-  auto rotate = [&](const Vec3f& v) {
+  // Copied, not captured: clang before 16 cannot capture a structured binding.
+  auto rotate = [c, cx = cx, sx = sx, cz = cz, sz = sz](const Vec3f& v) {
     const Vec3d p = Vec3d(v) - c;
     const double y = cx * p.y - sx * p.z, z = sx * p.y + cx * p.z;
     return Vec3f(c + Vec3d(cz * p.x - sz * y, sz * p.x + cz * y, z));

@@ -12,6 +12,7 @@ endif()
 
 option(EPOBVH_BUILD_TESTS "Build the test suite" ON)
 option(EPOBVH_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(EPOBVH_FUZZ "Build the libFuzzer targets of fuzz/ (clang; the fuzz preset)" OFF)
 set(EPOBVH_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH
     "Real scenes for benchmarks and the tests that skip without them")
 
@@ -40,4 +41,7 @@ if(EPOBVH_BUILD_TESTS)
 endif()
 if(EPOBVH_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(EPOBVH_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
+  clang libfuzzer-14-dev
   libembree-dev libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libceres-dev
   libtbb-dev libomp-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -53,6 +53,7 @@ RaySet read_set(BinaryReader& c) {
   s.height = h.height;
   s.seed = h.seed;
   if (h.count > (std::uint64_t(1) << 32)) c.fail(at, fmt::format("{} rays is too many", h.count));
+  c.need(h.count * sizeof(Ray), "the rays");
   s.rays.resize(h.count);
   const std::size_t first = c.pos();
   c.bytes(s.rays.data(), h.count * sizeof(Ray), "the rays");

@@ -211,6 +211,40 @@ TEST(RayFile, RoundTripsAndRejectsDamage) {
   EXPECT_NE(rewrite(nan).find("byte 152"), std::string::npos) << rewrite(nan);
 }
 
+// A set header whose count claims far more rays than the file holds (a fuzzer's find: the reader
+// allocated for the count first) is a truncation error at the rays, before any allocation.
+TEST(RayFile, AHugeCountIsATruncationNotAnAllocation) {
+  test::TempDir dir;
+  RayFile f;
+  f.sets.push_back(diffuse(two_triangles(), 1));
+  const std::string path = dir.file("rays.bin");
+  write_rays(path, f);
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const std::uint64_t count = std::uint64_t(1) << 31;  // 64 GiB of rays
+  std::memcpy(bytes.data() + 24 + 24, &count, 8);
+  std::ofstream(path, std::ios::binary) << bytes;
+  const std::string msg = error_of([&] { read_rays(path); });
+  EXPECT_NE(msg.find("truncated at byte 56: the rays needs 68719476736 bytes, 40 remain"),
+            std::string::npos)
+      << msg;
+}
+
+// An empty set reads back as empty (a fuzzer's find under UBSan: its zero-byte copy went to the
+// null data() of the empty vector).
+TEST(RayFile, AnEmptySetReadsBack) {
+  test::TempDir dir;
+  RayFile f;
+  f.sets.emplace_back();
+  f.sets.push_back(diffuse(two_triangles(), 2));
+  const std::string path = dir.file("rays.bin");
+  write_rays(path, f);
+  const RayFile g = read_rays(path);
+  ASSERT_EQ(g.sets.size(), 2u);
+  EXPECT_TRUE(g.sets[0].rays.empty());
+  EXPECT_EQ(g.sets[1].rays.size(), 2u);
+}
+
 // An edit that leaves every ray valid (ray 3's origin moved) is caught by the checksum, at the
 // checksum's offset: the 24-byte header, two set headers and 100 + 12 rays.
 TEST(RayFile, ChecksumCatchesAnEditThatKeepsTheRaysValid) {

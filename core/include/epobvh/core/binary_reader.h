@@ -3,6 +3,7 @@
 // file and the byte offset, as the brief's bad-input rule asks.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -16,6 +17,10 @@ class BinaryReader {
 
   // Copies the next n bytes; throws InputError naming the offset and `what` when fewer remain.
   void bytes(void* p, std::size_t n, const char* what);
+  // Throws the same error as bytes() when fewer than n bytes remain: called before allocating
+  // for a count read from the file, so that a damaged count fails as a truncation, not as an
+  // allocation of up to the count's range.
+  void need(std::uint64_t n, const char* what) const;
   template <typename T>
   T get(const char* what) {
     T v;

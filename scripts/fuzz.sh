@@ -24,16 +24,19 @@ for t in "${targets[@]}"; do
   [[ " ${all[*]} " == *" $t "* ]] || { echo "fuzz: unknown target '$t' (${all[*]})" >&2; exit 2; }
 done
 
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
 bash scripts/setup.sh >/dev/null
-cmake --preset fuzz >/dev/null || exit 2
-cmake --build --preset fuzz -j"$(nproc)" >/dev/null || exit 2
+if ! { cmake --preset fuzz && cmake --build --preset fuzz -j"$(nproc)"; } >"$scratch/build.log" 2>&1; then
+  cat "$scratch/build.log" >&2
+  echo "fuzz: the fuzz preset does not build" >&2
+  exit 2
+fi
 
 dir=build/fuzz
 rm -rf "$dir/seeds"
 "$dir/fuzz/fuzz_make_seeds" "$dir/seeds"
 mkdir -p "$dir/logs"
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
 
 # One target: its log, and a line "target seconds runs cov features corpus crashes" for the table.
 run_one() {
@@ -44,7 +47,7 @@ run_one() {
   before=$(find "$crashes" -type f | wc -l)
   # -timeout: an input that takes 10 s is a hang; -rss_limit_mb: a reader must not allocate for
   # a size it has not checked against the file.
-  TMPDIR=$scratch/$t nice -n "${FUZZ_NICE:-0}" "$dir/fuzz/fuzz_$t" \
+  TMPDIR=$scratch/$t LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp nice -n "${FUZZ_NICE:-0}" "$dir/fuzz/fuzz_$t" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$crashes/" "$corpus" "$dir/seeds/$t" >"$log" 2>&1 || rc=$?
   after=$(find "$crashes" -type f | wc -l)

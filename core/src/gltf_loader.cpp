@@ -98,6 +98,7 @@ class Flattener {
 }  // namespace
 
 void load_gltf(const SourceFile& src, TriangleCollector& out) {
+  if (src.bytes.starts_with("glTF")) check_glb_container(src);
   Assimp::Importer importer;
   const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
   // From memory only when we had to decompress: then external buffers cannot be found, which the

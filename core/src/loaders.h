@@ -12,5 +12,7 @@ void load_obj(const SourceFile& src, TriangleCollector& out);
 void load_ply(const SourceFile& src, TriangleCollector& out);
 // glTF 2.0 (.gltf, .glb) through assimp, node transforms and instances flattened to world space.
 void load_gltf(const SourceFile& src, TriangleCollector& out);
+// Throws InputError naming the byte when a GLB file's header or chunk lengths do not fit the file.
+void check_glb_container(const SourceFile& src);
 
 }  // namespace epobvh::detail

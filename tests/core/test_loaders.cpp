@@ -624,7 +624,29 @@ TEST(GltfLoader, MalformedFilesAreErrors) {
   TempDir dir;
   expect_error(dir, "broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [", "",
                "cannot read it as glTF");
-  expect_error(dir, "short.glb", "glTF\x02", "", "cannot read it as glTF");
+  expect_error(dir, "short.glb", "glTF\x02", "byte 0", "GLB header: 12 bytes needed");
+}
+
+// The container's lengths are checked before assimp reads it (a fuzzer's find: a JSON chunk length
+// of 620 MB in a 900-byte file made assimp allocate and clear it, which took seconds).
+TEST(GltfLoader, GlbLengthsThatDoNotFitTheFileAreErrors) {
+  TempDir dir;
+  const std::string good = glb();
+  const auto with_u32 = [&](std::size_t at, std::uint32_t v) {
+    std::string b = good;
+    std::memcpy(b.data() + at, &v, 4);
+    return b;
+  };
+  expect_error(dir, "chunk.glb", with_u32(12, 0x2500033c), "byte 12",
+               "GLB chunk of 620757820 bytes");
+  expect_error(dir, "length.glb", with_u32(8, 1000000000), "byte 8",
+               "length is given as 1000000000 bytes, it has " + std::to_string(good.size()));
+  expect_error(dir, "type.glb", with_u32(16, 0x004E4942), "byte 16", "not the JSON chunk");
+  expect_error(dir, "tail.glb", with_u32(8, std::uint32_t(good.size() + 4)) + "abcd",
+               "byte " + std::to_string(good.size()), "GLB chunk header: 8 bytes needed, 4 left");
+  write_file(dir.file("huge.glb.gz"), gzip(with_u32(12, 0x2500033c)));
+  EXPECT_NE(error_of(dir.file("huge.glb.gz")).find("byte 12 of the decompressed data"),
+            std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------

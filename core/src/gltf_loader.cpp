@@ -2,12 +2,14 @@
 // base64 buffers, accessors and sparse data. The node graph is flattened here, in double
 // precision, so that every instance of a mesh lands in world space.
 
+#include <assimp/BaseImporter.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
 
 #include <array>
 #include <assimp/Importer.hpp>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -95,11 +97,28 @@ class Flattener {
   std::uint64_t skipped_ = 0;
 };
 
+// assimp falls back to every format it knows when its glTF importers refuse a file: an OBJ named
+// .glb was read by assimp's OBJ importer, which crashed on a damaged one read from memory. Only
+// the glTF importers stay registered.
+void keep_only_gltf_importers(const SourceFile& src, Assimp::Importer& importer) {
+  for (std::size_t i = importer.GetImporterCount(); i-- > 0;) {
+    const aiImporterDesc* info = importer.GetImporterInfo(i);
+    const std::string_view ext = info && info->mFileExtensions ? info->mFileExtensions : "";
+    if (ext.find("gltf") != std::string_view::npos || ext.find("glb") != std::string_view::npos)
+      continue;
+    Assimp::BaseImporter* other = importer.GetImporter(i);
+    importer.UnregisterLoader(other);
+    delete other;  // an unregistered importer is no longer the Importer's to delete
+  }
+  if (importer.GetImporterCount() == 0) src.fail("this assimp has no glTF importer");
+}
+
 }  // namespace
 
 void load_gltf(const SourceFile& src, TriangleCollector& out) {
   if (src.bytes.starts_with("glTF")) check_glb_container(src);
   Assimp::Importer importer;
+  keep_only_gltf_importers(src, importer);
   const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
   // From memory only when we had to decompress: then external buffers cannot be found, which the
   // docs say; a plain file is read by path so that its .bin and other URIs resolve.

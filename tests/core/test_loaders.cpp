@@ -649,6 +649,18 @@ TEST(GltfLoader, GlbLengthsThatDoNotFitTheFileAreErrors) {
             std::string::npos);
 }
 
+// Only assimp's glTF importers may read a .gltf or .glb: an OBJ so named was read by its OBJ
+// importer, and this damaged one, read from memory (gzipped), crashed it (a fuzzer's find).
+TEST(GltfLoader, OtherFormatsNamedGltfAreNotReadByAssimp) {
+  TempDir dir;
+  expect_error(dir, "obj.glb", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "",
+               "cannot read it as glTF");
+  expect_error(dir, "obj.gltf", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "",
+               "cannot read it as glTF");
+  expect_error(dir, "crash.glb.gz", gzip(std::string("g\0\x01\nmap_Pr \nmtllib x.mtl4:", 28)), "",
+               "cannot read it as glTF");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Dispatch
 

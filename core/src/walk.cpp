@@ -18,7 +18,7 @@ std::string describe(const TreeFault& fault, const Bvh& bvh) {
                          node.index, std::uint64_t(node.index) + node.count, bvh.refs.size());
     case Kind::children:
       return fmt::format("inner node {} has children {} and {} outside ({}, {})", fault.node,
-                         node.left(), node.right(), fault.node, bvh.nodes.size());
+                         node.left(), std::uint64_t(node.left()) + 1, fault.node, bvh.nodes.size());
     case Kind::reached_twice:
       return fmt::format("node {} is reached twice", fault.child);
     case Kind::unreachable:

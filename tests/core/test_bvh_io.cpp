@@ -198,6 +198,13 @@ TEST(BvhIo, OutOfRangeIndicesAreReportedWithTheirOffset) {
             std::string::npos)
       << msg;
 
+  Bvh last = hand_tree();
+  last.nodes[2].index = 0xffffffffu;  // its right child would wrap to node 0
+  msg = error_for(last);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 2 points out of range", kNodesAt + 64)),
+            std::string::npos)
+      << msg;
+
   Bvh backwards = hand_tree();
   backwards.nodes[2].index = 1;  // a cycle through node 1 and 2
   msg = error_for(backwards);

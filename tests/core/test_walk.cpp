@@ -96,6 +96,13 @@ TEST(WalkTree, StopsAtEachKindOfFault) {
   b.nodes[2].index = 4;  // children 4 and 5 of 5 nodes
   expect_fault(b, Kind::children, 2, "inner node 2 has children 4 and 5 outside (2, 5)", 2);
 
+  // The last index: its right child would wrap to node 0 (a fuzzer's find: the walk read far
+  // past the nodes).
+  b = hand_tree();
+  b.nodes[2].index = 0xffffffffu;
+  expect_fault(b, Kind::children, 2,
+               "inner node 2 has children 4294967295 and 4294967296 outside (2, 5)", 2);
+
   b = hand_tree();
   b.nodes[1] = inner({0, 0, 0}, {3, 3, 1}, 3);  // nodes 1 and 2 both have children 3 and 4
   std::optional<TreeFault> fault;

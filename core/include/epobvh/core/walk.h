@@ -62,8 +62,8 @@ std::optional<TreeFault> walk_tree(const Bvh& bvh, Visit&& visit) {
       continue;
     }
     // Children after their parent rule out cycles; together with a single parent per node they
-    // make the reached nodes a tree.
-    if (node.left() <= w.index || std::uint64_t(node.right()) >= n)
+    // make the reached nodes a tree. right() wraps to 0 for index 2^32-1, hence left() + 1 here.
+    if (node.left() <= w.index || std::uint64_t(node.left()) + 1 >= n)
       return TreeFault{Kind::children, w.index};
     for (std::uint32_t c : {node.left(), node.right()})
       if (reached[c]++) return TreeFault{Kind::reached_twice, w.index, c};

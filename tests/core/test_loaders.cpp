@@ -657,7 +657,8 @@ TEST(GltfLoader, OtherFormatsNamedGltfAreNotReadByAssimp) {
                "cannot read it as glTF");
   expect_error(dir, "obj.gltf", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "",
                "cannot read it as glTF");
-  expect_error(dir, "crash.glb.gz", gzip(std::string("g\0\x01\nmap_Pr \nmtllib x.mtl4:", 28)), "",
+  const char crash[] = "g\0\x01\nmap_Pr \nmtllib x.mtl4:";
+  expect_error(dir, "crash.glb.gz", gzip(std::string(crash, sizeof crash - 1)), "",
                "cannot read it as glTF");
 }
 

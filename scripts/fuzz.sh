@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the fuzz preset and runs every libFuzzer target of fuzz/ (or the ones named) for SECONDS
-# each, then prints per target the executions, the coverage and the crashes. Exits 1 if any
+# each, then prints per target the seconds it ran (less than SECONDS when it stopped at a crash),
+# the executions, the coverage and the crashes. Exits 1 if any
 # target found a crash (or a leak, a timeout, an out-of-memory), 2 on a usage or build error.
 #
 #   scripts/fuzz.sh SECONDS [TARGET...]
@@ -43,7 +44,7 @@ run_one() {
   local t=$1
   local corpus=$dir/corpus/$t crashes=$dir/crashes/$t log=$dir/logs/$t.log
   mkdir -p "$corpus" "$crashes" "$scratch/$t"
-  local before after rc=0
+  local before after rc=0 t0=$SECONDS
   before=$(find "$crashes" -type f | wc -l)
   # -timeout: an input that takes 10 s is a hang; -rss_limit_mb: a reader must not allocate for
   # a size it has not checked against the file.
@@ -57,7 +58,7 @@ run_one() {
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   local found=$((after - before))
   [ "$rc" -eq 0 ] || [ "$found" -gt 0 ] || found=1  # died without an artifact: still a finding
-  echo "$t $seconds ${runs:-0} ${cov:-0} ${ft:-0} $(find "$corpus" -type f | wc -l) $found" \
+  echo "$t $((SECONDS - t0)) ${runs:-0} ${cov:-0} ${ft:-0} $(find "$corpus" -type f | wc -l) $found" \
     >"$scratch/$t.result"
 }
 export -f run_one

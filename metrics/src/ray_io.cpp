@@ -50,6 +50,7 @@ RaySet read_set(BinaryReader& c, std::uint64_t budget) {
   s.seed = h.seed;
   if (h.count > budget)
     c.fail(at, fmt::format("{} rays is too many: at most {} in all the sets", h.count, kMaxRays));
+  c.need(h.count * sizeof(Ray), "the rays");
   s.rays.resize(h.count);
   const std::size_t first = c.pos();
   c.bytes(s.rays.data(), h.count * sizeof(Ray), "the rays");

@@ -702,7 +702,42 @@ TEST(GltfLoader, MalformedFilesAreErrors) {
   TempDir dir;
   expect_error(dir, "broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [", "",
                "cannot read it as glTF");
-  expect_error(dir, "short.glb", "glTF\x02", "", "cannot read it as glTF");
+  expect_error(dir, "short.glb", "glTF\x02", "byte 0", "a GLB file starts with a 12-byte header");
+}
+
+// The container's lengths are checked before assimp reads it (a fuzzer's find: a JSON chunk length
+// of 620 MB in a 900-byte file made assimp allocate and clear it, which took seconds).
+TEST(GltfLoader, GlbLengthsThatDoNotFitTheFileAreErrors) {
+  TempDir dir;
+  const std::string good = glb();
+  const auto with_u32 = [&](std::size_t at, std::uint32_t v) {
+    std::string b = good;
+    std::memcpy(b.data() + at, &v, 4);
+    return b;
+  };
+  expect_error(dir, "chunk.glb", with_u32(12, 0x2500033c), "byte 12",
+               "GLB chunk of 620757820 bytes");
+  expect_error(dir, "length.glb", with_u32(8, 1000000000), "byte 8",
+               "gives a length of 1000000000 bytes, the file has " + std::to_string(good.size()));
+  expect_error(dir, "type.glb", with_u32(16, 0x004E4942), "", "cannot read it as glTF");
+  expect_error(dir, "tail.glb", with_u32(8, std::uint32_t(good.size() + 4)) + "abcd",
+               "byte " + std::to_string(good.size()), "the file ends inside a GLB chunk header");
+  write_file(dir.file("huge.glb.gz"), gzip(with_u32(12, 0x2500033c)));
+  EXPECT_NE(error_of(dir.file("huge.glb.gz")).find("byte 12 of the decompressed data"),
+            std::string::npos);
+}
+
+// Only assimp's glTF importers may read a .gltf or .glb: an OBJ so named was read by its OBJ
+// importer, and this damaged one, read from memory (gzipped), crashed it (a fuzzer's find).
+TEST(GltfLoader, OtherFormatsNamedGltfAreNotReadByAssimp) {
+  TempDir dir;
+  expect_error(dir, "obj.glb", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "",
+               "cannot read it as glTF");
+  expect_error(dir, "obj.gltf", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "",
+               "cannot read it as glTF");
+  const char crash[] = "g\0\x01\nmap_Pr \nmtllib x.mtl4:";
+  expect_error(dir, "crash.glb.gz", gzip(std::string(crash, sizeof crash - 1)), "",
+               "cannot read it as glTF");
 }
 
 // The GLB header's length and the chunk lengths must describe the file: a header that claims

@@ -19,6 +19,7 @@ endforeach()
 
 add_executable(fuzz_make_seeds make_seeds.cpp seed_scenes.cpp seed_formats.cpp)
 target_link_libraries(fuzz_make_seeds PRIVATE epobvh::experiments ZLIB::ZLIB)
+target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(fuzz_make_seeds PRIVATE EPOBVH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(fuzz_make_seeds PRIVATE -Wall -Wextra)
 set_target_properties(fuzz_make_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

@@ -21,11 +21,17 @@
 #include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/scene_io.h"
+#include "sample_files.h"
 #include "test_support.h"
 
 namespace epobvh {
 namespace {
 
+using samples::base64;
+using samples::Bytes;
+using samples::glb;
+using samples::gltf_buffer;
+using samples::gltf_json;
 using test::TempDir;
 
 void write_file(const std::string& path, const std::string& bytes) {
@@ -328,23 +334,6 @@ std::string ply_header(const std::string& format) {
          "end_header\n";
 }
 
-class Bytes {
- public:
-  explicit Bytes(bool big_endian) : big_(big_endian) {}
-  template <typename T>
-  Bytes& put(T v) {
-    unsigned char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof b);
-    if (big_) std::reverse(b, b + sizeof b);
-    s.append(reinterpret_cast<const char*>(b), sizeof b);
-    return *this;
-  }
-  std::string s;
-
- private:
-  bool big_;
-};
-
 std::string ply_binary(bool big_endian) {
   Bytes b(big_endian);
   b.s = ply_header(big_endian ? "binary_big_endian" : "binary_little_endian");
@@ -611,47 +600,6 @@ TEST(Gzip, CorruptAndTruncatedStreamsAreErrors) {
 // ---------------------------------------------------------------------------------------------
 // glTF
 
-std::string base64(const std::string& bytes) {
-  static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    std::uint32_t n = std::uint32_t(std::uint8_t(bytes[i])) << 16;
-    if (i + 1 < bytes.size()) n |= std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
-    if (i + 2 < bytes.size()) n |= std::uint8_t(bytes[i + 2]);
-    out += abc[(n >> 18) & 63];
-    out += abc[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? abc[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? abc[n & 63] : '=';
-  }
-  return out;
-}
-
-// One triangle (1,0,0) (0,2,0) (0,0,3), indexed with uint16, padded to 44 bytes.
-std::string gltf_buffer() {
-  Bytes b(false);
-  for (float v : {1.f, 0.f, 0.f, 0.f, 2.f, 0.f, 0.f, 0.f, 3.f}) b.put(v);
-  for (std::uint16_t i : {0, 1, 2, 0}) b.put(i);
-  return b.s;
-}
-
-// Node 0 translates by (10,0,0) and has child node 1, which rotates by +90 degrees about z (an
-// exact column-major matrix) and holds the mesh; node 2 instances the same mesh scaled by 2.
-std::string gltf_json(const std::string& buffer_entry) {
-  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 2]}],
-  "nodes": [{"name": "parent", "translation": [10, 0, 0], "children": [1]},
-            {"name": "child", "mesh": 0,
-             "matrix": [0, 1, 0, 0,  -1, 0, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]},
-            {"name": "instance", "mesh": 0, "scale": [2, 2, 2]}],
-  "meshes": [{"name": "tri", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
-  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-                 "min": [0, 0, 0], "max": [1, 2, 3]},
-                {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}],
-  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
-                  {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
-  "buffers": [)" +
-         buffer_entry + "]}";
-}
-
 // By hand: child: Rz(90) maps (x,y,z) to (-y,x,z), then + (10,0,0); instance: 2 * (x,y,z).
 std::vector<Triangle> gltf_expected() {
   return {tri({10, 1, 0}, {8, 0, 0}, {10, 0, 3}), tri({2, 0, 0}, {0, 4, 0}, {0, 0, 6})};
@@ -674,20 +622,6 @@ TEST(GltfLoader, NodeTransformsAndInstancesAreFlattened) {
   write_file(path, gltf_json(R"({"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
                              base64(gltf_buffer()) + "\"}"));
   expect_same_set(load_scene(path).triangles, gltf_expected());
-}
-
-std::string glb() {
-  std::string json = gltf_json(R"({"byteLength": 44})");
-  while (json.size() % 4) json += ' ';
-  const std::string bin = gltf_buffer();
-  Bytes b(false);
-  b.s = "glTF";
-  b.put<std::uint32_t>(2).put<std::uint32_t>(std::uint32_t(12 + 8 + json.size() + 8 + bin.size()));
-  b.put<std::uint32_t>(std::uint32_t(json.size())).put<std::uint32_t>(0x4E4F534A);
-  b.s += json;
-  b.put<std::uint32_t>(std::uint32_t(bin.size())).put<std::uint32_t>(0x004E4942);
-  b.s += bin;
-  return b.s;
 }
 
 TEST(GltfLoader, BinaryGlbPlainAndGzipped) {

@@ -1,6 +1,5 @@
 // Scene seeds, after tests/core/test_loaders.cpp; the glTF scene is the tests' own
 // (tests/support/sample_files.h).
-// (tests/support/sample_files.h).
 #include <algorithm>
 #include <cstdint>
 #include <cstring>

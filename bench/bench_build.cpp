@@ -44,8 +44,7 @@ Args parse(int argc, char** argv) {
                "bench_build"};
   app.add_option("--runs", a.runs, "runs per builder, interleaved; the median is reported")
       ->check(CLI::PositiveNumber);
-  app.add_option("--threads", a.threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  epobvh::bench::add_threads(app, a.threads);
   app.add_option("--scenes", a.scenes, "the folder of the shared scenes");
   app.add_flag("--sanmiguel", a.sanmiguel, "also sanmiguel_partial");
   epobvh::bench::add_repeated(app, "--config", a.configs,

@@ -19,6 +19,12 @@ inline void parse_or_exit(CLI::App& app, int argc, char** argv) {
   }
 }
 
+// --threads N, as the CLI's: 0 for all cores.
+inline CLI::Option* add_threads(CLI::App& app, int& threads) {
+  return app.add_option("--threads", threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+}
+
 // A repeatable option that takes one value per use: --config a --config b.
 template <typename T>
 CLI::Option* add_repeated(CLI::App& app, const std::string& name, std::vector<T>& values,

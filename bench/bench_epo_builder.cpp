@@ -48,8 +48,7 @@ Args parse(int argc, char** argv) {
   Args a;
   CLI::App app{"The epo builder beside the baselines on the same scenes and rays (docs/results.md)",
                "bench_epo_builder"};
-  app.add_option("--threads", a.threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  bench::add_threads(app, a.threads);
   app.add_option("--rays", a.rays, "diffuse and primary rays per scene")
       ->check(CLI::PositiveNumber);
   bench::add_repeated(app, "--config", a.configs,

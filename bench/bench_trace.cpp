@@ -38,8 +38,7 @@ Args parse(int argc, char** argv) {
   Args a;
   CLI::App app{"The counting traversal beside Embree's rtcIntersect1 (docs/benchmarks.md)",
                "bench_trace"};
-  app.add_option("--threads", a.threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  bench::add_threads(app, a.threads);
   app.add_option("--rays", a.rays, "rays per scene")->check(CLI::PositiveNumber);
   app.add_option("--repeat", a.repeat, "runs; the best is reported")->check(CLI::PositiveNumber);
   app.add_option("scenes", a.scenes,

@@ -17,17 +17,12 @@ inline std::string configure(const std::string& config, BuildOptions& o) {
   const auto colon = config.find(':');
   if (colon == std::string::npos) return config;
   std::stringstream ss(config.substr(colon + 1));
-  std::string kv;
-  while (std::getline(ss, kv, ',')) {
-    const auto eq = kv.find('=');
-    const std::string k = kv.substr(0, eq);
-    const BuildOption* row = find_build_option(k);
-    if (!row)
-      throw InputError(
-          fmt::format("{}: unknown key '{}'; valid keys: {}", config, k, build_option_keys()));
-    if (eq == std::string::npos)
-      throw InputError(fmt::format("{}: key '{}' has no value (KEY=VALUE)", config, k));
-    row->set_text(o, kv.substr(eq + 1));
+  for (std::string kv; std::getline(ss, kv, ',');) {
+    try {
+      set_assignment(o, kv);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", config, e.what()));
+    }
   }
   return config.substr(0, colon);
 }

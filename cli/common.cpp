@@ -314,12 +314,8 @@ std::optional<std::pair<std::string, BuildOptions>> parse_description(const std:
   std::pair<std::string, BuildOptions> d;
   if (!(in >> d.first)) return std::nullopt;
   for (std::string word; in >> word;) {
-    const std::size_t eq = word.find('=');
-    const BuildOption* row =
-        eq == std::string::npos ? nullptr : find_build_option(std::string_view(word).substr(0, eq));
-    if (!row) return std::nullopt;
     try {
-      row->set_text(d.second, std::string_view(word).substr(eq + 1));
+      set_assignment(d.second, word);
     } catch (const InputError&) {
       return std::nullopt;
     }

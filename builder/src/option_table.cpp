@@ -387,6 +387,17 @@ const BuildOption* find_build_option(std::string_view key) {
   return nullptr;
 }
 
+void set_assignment(BuildOptions& o, std::string_view assignment) {
+  const std::size_t eq = assignment.find('=');
+  const std::string_view key = assignment.substr(0, eq);
+  const BuildOption* row = find_build_option(key);
+  if (!row)
+    throw InputError(fmt::format("unknown key '{}'; valid keys: {}", key, build_option_keys()));
+  if (eq == std::string_view::npos)
+    throw InputError(fmt::format("key '{}' has no value (KEY=VALUE)", key));
+  row->set_text(o, assignment.substr(eq + 1));
+}
+
 std::string build_option_keys() {
   std::string s;
   for (const BuildOption& row : build_options())

@@ -400,5 +400,19 @@ TEST(OptionUse, ACapThatRemovesTheSpatialBudgetIsReported) {
   EXPECT_TRUE(option_conflicts("epo", o).empty());  // the cap binds spatial splits only
 }
 
+// KEY=VALUE, the form of descriptions and bench configs: set through the row, refused with the
+// reason for an unknown key, a missing value or a value of the wrong kind.
+TEST(OptionTable, AssignmentsSetOneOption) {
+  BuildOptions o;
+  set_assignment(o, "max_leaf=8");
+  set_assignment(o, "spatial_splits=true");
+  EXPECT_EQ(o.max_leaf, 8);
+  EXPECT_TRUE(o.spatial_splits);
+  EXPECT_NE(error_of([&] { set_assignment(o, "leaf=8"); }).find("unknown key 'leaf'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { set_assignment(o, "bins"); }).find("has no value"), std::string::npos);
+  EXPECT_NE(error_of([&] { set_assignment(o, "bins=many"); }).find("--bins"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace epobvh

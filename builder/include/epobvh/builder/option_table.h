@@ -96,6 +96,9 @@ const std::vector<BuildOption>& build_options();
 const BuildOption* find_build_option(std::string_view key);
 // "max_leaf, min_leaf, ...": for messages about an unknown key.
 std::string build_option_keys();
+// Sets one "KEY=VALUE" on `o`, the form of the tree descriptions and the bench configs. Throws
+// InputError for an unknown key, a missing value or a value of the wrong kind.
+void set_assignment(BuildOptions& o, std::string_view assignment);
 
 std::string to_string(const OptionValue& v);
 // As a double: what check() compares with the range (a string is NaN).

@@ -7,9 +7,11 @@
 #   scripts/fuzz.sh SECONDS [TARGET...]
 #
 # Environment: FUZZ_PARALLEL=N runs N targets at once (default 1); FUZZ_NICE=N runs them under
-# nice -n N (default 0). The corpus grows across runs in build/fuzz/corpus/TARGET; the seeds are
-# written afresh to build/fuzz/seeds/TARGET; a crashing input lands in build/fuzz/crashes/TARGET/
-# and its log in build/fuzz/logs/TARGET.log.
+# nice -n N (default 0); FUZZ_SEED=N fixes libFuzzer's random seed (default: a new one each run),
+# so that a run from the same corpus tries the same inputs in the same order. The corpus grows
+# across runs in build/fuzz/corpus/TARGET; the seeds are written afresh to build/fuzz/seeds/TARGET
+# and every input that once crashed a target, kept in fuzz/regressions/TARGET, is run first; a
+# crashing input lands in build/fuzz/crashes/TARGET/ and its log in build/fuzz/logs/TARGET.log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -44,13 +46,15 @@ run_one() {
   local t=$1
   local corpus=$dir/corpus/$t crashes=$dir/crashes/$t log=$dir/logs/$t.log
   mkdir -p "$corpus" "$crashes" "$scratch/$t"
+  local inputs=("$corpus" "$dir/seeds/$t")
+  [ -d "fuzz/regressions/$t" ] && inputs+=("fuzz/regressions/$t")
   local before after rc=0 t0=$SECONDS
   before=$(find "$crashes" -type f | wc -l)
   # -timeout: an input that takes 10 s is a hang; -rss_limit_mb: a reader must not allocate for
   # a size it has not checked against the file.
   TMPDIR=$scratch/$t LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp nice -n "${FUZZ_NICE:-0}" "$dir/fuzz/fuzz_$t" \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$crashes/" "$corpus" "$dir/seeds/$t" >"$log" 2>&1 || rc=$?
+    -max_total_time="$seconds" -seed="${FUZZ_SEED:-0}" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$crashes/" "${inputs[@]}" >"$log" 2>&1 || rc=$?
   after=$(find "$crashes" -type f | wc -l)
   local runs cov ft
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -6,8 +6,9 @@
 #
 # --ci (what .ci/run passes) adds two stages after the release suite: the debug preset (ASan and
 # UBSan) is built and its suite run without the longest tests, which the release suite has just
-# run; then every fuzz target runs for 20 seconds (scripts/fuzz.sh). The time of each stage is
-# printed at the end.
+# run; then every fuzz target runs for 20 seconds from its seeds and its past crashes, with a fixed
+# random seed so that CI tries the same inputs on every run (scripts/fuzz.sh; the exploring runs
+# are the long ones of docs/reliability.md). The time of each stage is printed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ci=0
@@ -49,4 +50,4 @@ debug_build() {
 }
 stage "debug (ASan+UBSan): build" debug_build
 stage "debug (ASan+UBSan): ctest" ctest --preset debug -j"$(nproc)" -E "$long_under_sanitizers" "$@"
-stage "fuzz: build and 20 s per target" env FUZZ_PARALLEL="$(nproc)" bash scripts/fuzz.sh 20
+stage "fuzz: build and 20 s per target" env FUZZ_PARALLEL="$(nproc)" FUZZ_SEED=1 bash scripts/fuzz.sh 20

@@ -57,8 +57,8 @@ RaySet read_set(BinaryReader& c, std::uint64_t budget) {
   for (std::size_t i = 0; i < s.rays.size(); ++i)
     if (!valid_ray(s.rays[i]))
       c.fail(first + i * sizeof(Ray),
-             "ray with a non-finite, out-of-range (docs/formats.md) or zero direction or origin, "
-             "or a bad interval");
+             "ray with a non-finite or out-of-range (docs/formats.md) origin or direction, a "
+             "direction too short to trace, or a bad interval");
   return s;
 }
 

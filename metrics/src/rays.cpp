@@ -210,7 +210,7 @@ RaySet primary_rays(const std::vector<Triangle>& triangles, const RaySetSpec& sp
 
 bool valid_ray(const Ray& r) {
   return within(r.org, kMaxRayCoordinate) && within(r.dir, kMaxRayCoordinate) &&
-         max_abs(r.dir) > 0 && r.tmin >= 0 && !std::isnan(r.tmax) && r.tmax >= r.tmin;
+         max_abs(r.dir) >= kMinRayDirection && r.tmin >= 0 && !std::isnan(r.tmax) && r.tmax >= r.tmin;
 }
 
 void check_rays(const RaySet& set, std::string_view what) {
@@ -219,8 +219,10 @@ void check_rays(const RaySet& set, std::string_view what) {
     if (valid_ray(r)) continue;
     throw InputError(fmt::format(
         "{}: ray {} (origin {}, direction {}, t in [{:g}, {:g}]) cannot be traced: origin and "
-        "direction must be finite and within +-{:g}, the direction non-zero, 0 <= tmin <= tmax",
-        what, i, point_text(r.org), point_text(r.dir), r.tmin, r.tmax, kMaxRayCoordinate));
+        "direction must be finite and within +-{:g}, the direction's largest component at least "
+        "{:g}, 0 <= tmin <= tmax",
+        what, i, point_text(r.org), point_text(r.dir), r.tmin, r.tmax, kMaxRayCoordinate,
+        kMinRayDirection));
   }
 }
 

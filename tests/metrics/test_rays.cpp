@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "epobvh/core/coordinate_range.h"
@@ -305,6 +306,14 @@ TEST(RayChecks, ValidRayHoldsEveryBound) {
   EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {1e30f, 0, 0}, 1}));
   EXPECT_FALSE(valid_ray({{NAN, 0, 0}, 0, {0, 0, 1}, 1}));
   EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {0, 0, 0}, 1}));
+  // The shortest direction: its squared length stays a normal float. 3.2e-36 (a fuzz finding)
+  // squares to 0 in float.
+  float shortest = float(kMinRayDirection);
+  if (double(shortest) < kMinRayDirection) shortest = std::nextafter(shortest, INFINITY);
+  EXPECT_TRUE(valid_ray({{0, 0, 0}, 0, {0, -shortest, 0}, 1}));
+  EXPECT_GT(shortest * shortest, std::numeric_limits<float>::min());
+  EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {0, std::nextafter(shortest, 0.0f), 0}, 1}));
+  EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {3.2e-36f, 0, 0}, 1}));
   EXPECT_FALSE(valid_ray({{0, 0, 0}, 2, {0, 0, 1}, 1}));
   EXPECT_FALSE(valid_ray({{0, 0, 0}, 0, {0, 0, 1}, NAN}));
 }

@@ -18,6 +18,9 @@ namespace epobvh {
 
 // Ray origins and direction components, camera eye and target: |x| <= 1e13.
 inline constexpr double kMaxRayCoordinate = 1e13;
+// A ray direction's largest |component|: at least the inverse of the ray range, so that its
+// squared length and the distances along it across the ray range stay normal floats.
+inline constexpr double kMinRayDirection = 1 / kMaxRayCoordinate;
 // Scene vertices: |x| <= 1e12.
 inline constexpr double kMaxSceneCoordinate = kMaxRayCoordinate / 10;
 

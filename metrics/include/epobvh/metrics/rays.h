@@ -69,8 +69,8 @@ struct RaySet {
 };
 
 // Whether a ray can be traced (by our kernel and by Embree): finite, origin and direction within
-// kMaxRayCoordinate (coordinate_range.h), a non-zero direction, 0 <= tmin <= tmax (tmax may be
-// +inf).
+// kMaxRayCoordinate (coordinate_range.h), a direction whose largest component is at least
+// kMinRayDirection, 0 <= tmin <= tmax (tmax may be +inf).
 bool valid_ray(const Ray& r);
 // Throws InputError "WHAT: ray I: ..." for the first ray of the set that is not valid. Every set
 // passes through it before it is traced.

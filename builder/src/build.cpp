@@ -28,6 +28,12 @@ Bvh embree(const std::vector<Triangle>& t, const BuildOptions& o) {
   return build_embree(t, Q, o);
 }
 
+Bvh build_lookahead(const std::vector<Triangle>& t, const BuildOptions& o) {
+  if (!o.lookahead_epo) return build_lookahead_sah(t, o);
+  EpoBuildStats stats;
+  return build_lookahead_epo(t, o, stats);
+}
+
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> r = {
       {{"sah", "binned SAH, object splits (ours)"}, build_binned_sah},
@@ -41,6 +47,10 @@ const std::vector<Entry>& registry() {
        embree<EmbreeQuality::high>},
       {{"epo", "binned SAH+EPO split cost, optional EPO-aware spatial and pre-splits (ours)"},
        build_epo},
+      {{"lookahead",
+        "splits scored on temporary subtrees (Wodniok and Goesele 2017), SAH or SAH+EPO cost, "
+        "optional spatial splits (ours)"},
+       build_lookahead},
   };
   return r;
 }

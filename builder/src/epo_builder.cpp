@@ -5,6 +5,7 @@
 
 #include "epobvh/builder/epo_cost.h"
 #include "epobvh/builder/epo_presplit.h"
+#include "epobvh/builder/lookahead_search.h"
 #include "epobvh/builder/sah_builders.h"
 #include "epobvh/builder/spatial_search.h"
 #include "epobvh/builder/top_down.h"
@@ -99,8 +100,9 @@ Bvh run(const EpoCost& cost, Search search, const BuildOptions& o, std::vector<R
       .build(std::move(refs), std::uint32_t(triangles), &records);
 }
 
+template <typename Wrap>
 Bvh build(const std::vector<Triangle>& triangles, const BuildOptions& o, double a_p,
-          Records& records, EpoBuildStats& stats) {
+          Records& records, EpoBuildStats& stats, Wrap wrap) {
   std::vector<Reference> refs = initial_references(triangles, o);
   const double root_area = double(bounds_of(refs).area());
   const bool unique = !o.spatial_splits && refs.size() == triangles.size();
@@ -110,19 +112,31 @@ Bvh build(const std::vector<Triangle>& triangles, const BuildOptions& o, double 
   });
   const EpoCost cost = make_cost(triangles, areas, o, root_area, a_p, unique);
   const BinnedSearch<EpoCost> object{o.bins};
-  if (!o.spatial_splits) return run(cost, object, o, std::move(refs), triangles.size(), records);
+  if (!o.spatial_splits)
+    return run(cost, wrap(object), o, std::move(refs), triangles.size(), records);
   const std::size_t n = triangles.size(), start = refs.size();
   const double allowance =
       o.max_refs == 0 ? INFINITY : std::max(0.0, o.max_refs * double(n) - double(start));
   const double unit = detail::absolute_price(1.0, o.cost.c_i, root_area, n);
   auto attempt = [&](double price, SpatialLog* log) {
     SpatialSearch<EpoCost> search{object, spatial_options(o, price), root_area, &triangles, log};
-    return run(cost, search, o, refs, n, records);
+    return run(cost, wrap(search), o, refs, n, records);
   };
   double price = 0;
   Bvh bvh = detail::capped_spatial_build(o.spatial_price * unit, allowance, start, attempt,
                                          &stats.builds, &price);
   stats.spatial_price = price / unit;
+  return bvh;
+}
+
+template <typename Wrap>
+Bvh finish(const std::vector<Triangle>& triangles, const BuildOptions& o, EpoBuildStats& stats,
+           Wrap wrap) {
+  const double a_p = total_area(triangles);
+  Records records;
+  Bvh bvh = build(triangles, o, a_p, records, stats, wrap);
+  if (o.presplit_budget > 0) merge_repeated_references(bvh);
+  collect(bvh, records, o, a_p, stats);
   return bvh;
 }
 
@@ -135,12 +149,15 @@ Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& option
 
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
               EpoBuildStats& stats) {
-  const double a_p = total_area(triangles);
-  Records records;
-  Bvh bvh = build(triangles, options, a_p, records, stats);
-  if (options.presplit_budget > 0) merge_repeated_references(bvh);
-  collect(bvh, records, options, a_p, stats);
-  return bvh;
+  return finish(triangles, options, stats, Greedy{});
+}
+
+Bvh build_lookahead_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
+                        EpoBuildStats& stats) {
+  const Lookahead<EpoCost> wrap{options.lookahead_depth, options.lookahead_candidates,
+                                options.min_leaf, options.max_leaf,
+                                options.lookahead_subtree_frontier, options.cost};
+  return finish(triangles, options, stats, wrap);
 }
 
 }  // namespace epobvh

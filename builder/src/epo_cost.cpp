@@ -173,11 +173,7 @@ std::pair<double, double> EpoCost::overlaps(const Context& ctx, const Bin& l, co
 }
 
 double EpoCost::weight(std::size_t n) const {
-  const double leaf = sah.cost.c_i * double(n);
-  if (!depth_weight || n <= std::size_t(max_leaf)) return leaf;
-  const double path =
-      sah.cost.c_t * (1 + 2 * std::log2(double(n) / max_leaf)) + sah.cost.c_i * max_leaf;
-  return std::min(leaf, path);
+  return depth_weight ? subtree_cost_per_area(n, sah.cost, max_leaf) : sah.cost.c_i * double(n);
 }
 
 namespace {

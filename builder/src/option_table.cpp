@@ -133,16 +133,24 @@ BuildOption set_in(ConfigTable table, BuildOption r) {
 bool spatial(std::string_view builder, const BuildOptions& o) {
   return builder == "sbvh" || o.spatial_splits;
 }
-bool presplitting(std::string_view, const BuildOptions& o) { return o.presplit_budget > 0; }
+// `lookahead` reads the `epo` builder's options with lookahead_cost epo only.
+bool epo_cost(std::string_view builder, const BuildOptions& o) {
+  return builder != "lookahead" || o.lookahead_epo;
+}
+bool presplitting(std::string_view builder, const BuildOptions& o) {
+  return epo_cost(builder, o) && o.presplit_budget > 0;
+}
 
 const Builders all = {"all"};
-const Builders epo = {"epo"};
-const Builders spatial_users = {"sbvh", "epo"};
+const Builders epo = {"epo", "lookahead"};
+const Builders lookahead = {"lookahead"};
+const Builders spatial_users = {"sbvh", "epo", "lookahead"};
 // median cuts at the object median, embree-low sorts by Morton code: no costs, no bins.
-const Builders costed = {"sah", "sweep", "sbvh", "embree-medium", "embree-high", "epo"};
+const Builders costed = {"sah",         "sweep", "sbvh",     "embree-medium",
+                         "embree-high", "epo",   "lookahead"};
 // embree-low takes max_leaf for both of its leaf limits (docs/builders.md).
-const Builders min_leaf_users = {"sah",           "sweep",       "median", "sbvh",
-                                 "embree-medium", "embree-high", "epo"};
+const Builders min_leaf_users = {"sah",         "sweep", "median",   "sbvh", "embree-medium",
+                                 "embree-high", "epo",   "lookahead"};
 constexpr OptionRange positive = {.min = 0, .above_min = true};
 
 std::vector<BuildOption> rows() {
@@ -156,7 +164,7 @@ std::vector<BuildOption> rows() {
       integer("min_leaf", &O::min_leaf, {1, 32}, min_leaf_users,
               "nodes with at most this many references become leaves without a split search "
               "(at most --max-leaf)"),
-      integer("bins", &O::bins, {2, 256}, {"sah", "sbvh", "epo"},
+      integer("bins", &O::bins, {2, 256}, {"sah", "sbvh", "epo", "lookahead"},
               "bins per axis of the binned search"),
       set_in(ConfigTable::costs,
              number("ct", c_t, positive, costed,
@@ -165,8 +173,10 @@ std::vector<BuildOption> rows() {
       set_in(ConfigTable::costs,
              number("ci", c_i, positive, costed,
                     "c_i, the cost of a ray-triangle test; also of the metrics")),
-      number("alpha", &O::alpha, {0, 1}, epo, "EPO weight of the split cost (0: the sah tree)"),
-      flag("spatial_splits", field(&O::spatial_splits), epo, "EPO-aware spatial splits (SBVH)"),
+      when(epo_cost,
+           number("alpha", &O::alpha, {0, 1}, epo, "EPO weight of the split cost (0: the sah tree)")),
+      flag("spatial_splits", field(&O::spatial_splits), epo,
+           "spatial splits (SBVH), EPO-aware under the SAH+EPO cost"),
       when(spatial, number("spatial_price", &O::spatial_price, {0, 1e6}, spatial_users,
                            "what an added reference must save, in units of c_i A(root) / N (one "
                            "price for the whole tree)")),
@@ -179,9 +189,9 @@ std::vector<BuildOption> rows() {
       when(spatial, flag("no_unsplit", negated(&O::spatial_unsplit), spatial_users,
                          "no SBVH reference unsplitting: a straddling reference always goes to "
                          "both sides")),
-      number("presplit_budget", &O::presplit_budget, {0, 4}, epo,
+      when(epo_cost, number("presplit_budget", &O::presplit_budget, {0, 4}, epo,
              "pre-split triangles up to this many extra references, as a fraction of the "
-             "triangles"),
+             "triangles")),
       when(
           presplitting,
           choice("presplit_priority", &O::presplit_by_overlap,
@@ -189,15 +199,31 @@ std::vector<BuildOption> rows() {
                  epo,
                  "which triangles to pre-split first: overlap (most foreign surface in their "
                  "box) or area")),
-      choice("epo_weight", &O::epo_depth_weight,
+      when(epo_cost, choice("epo_weight", &O::epo_depth_weight,
              std::vector<std::pair<std::string_view, Weight>>{
                  {"auto", std::nullopt}, {"depth", true}, {"plain", false}},
              epo,
              "weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); auto: depth, "
-             "plain with spatial splits"),
-      integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
-              "nodes of fewer references are split by the SAH alone, without EPO estimate; "
-              "auto: 32 with object splits, 1 (all nodes) with spatial splits"),
+             "plain with spatial splits")),
+      when(epo_cost,
+           integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
+                   "nodes of fewer references are split by the SAH alone, without EPO estimate; "
+                   "auto: 32 with object splits, 1 (all nodes) with spatial splits")),
+      integer("lookahead_depth", &O::lookahead_depth, {1, 8}, lookahead,
+              "levels of the temporary subtrees a candidate split is scored on (1: the greedy "
+              "split)"),
+      integer("lookahead_candidates", &O::lookahead_candidates, {1, 32}, lookahead,
+              "the cheapest splits of a node scored on temporary subtrees"),
+      choice("lookahead_cost", &O::lookahead_epo,
+             std::vector<std::pair<std::string_view, bool>>{{"sah", false}, {"epo", true}},
+             lookahead,
+             "the cost the candidates and their temporary subtrees are scored by: sah, or epo "
+             "(the epo builder's, with its options)"),
+      choice("lookahead_frontier", &O::lookahead_subtree_frontier,
+             std::vector<std::pair<std::string_view, bool>>{{"subtree", true}, {"leaf", false}},
+             lookahead,
+             "how the temporary subtrees' deepest nodes are priced: subtree (an estimate of "
+             "the subtree each will become) or leaf"),
       set_in(ConfigTable::none,
              integer("threads", &O::threads, {0, 65536, false, "all cores"}, {},
                      "worker threads; every tree and result is the same for every value")),
@@ -408,7 +434,9 @@ std::string build_option_keys() {
 namespace {
 
 // What makes a `matters` predicate true, for the message about an option that has no effect.
-std::string_view condition(const BuildOption& row) {
+std::string_view condition(const BuildOption& row, std::string_view builder,
+                           const BuildOptions& o) {
+  if (!epo_cost(builder, o)) return "--lookahead-cost epo";
   if (row.matters == spatial) return "spatial splits (--spatial-splits, or the sbvh builder)";
   if (row.matters == presplitting) return "a pre-split budget (--presplit-budget > 0)";
   return "other options";
@@ -422,7 +450,8 @@ std::string unused_reason(const BuildOption& row, std::string_view builder, cons
     return fmt::format("the {} builder does not use it (used by: {})", builder,
                        row.builders_text());
   if (row.matters && !row.matters(builder, o))
-    return fmt::format("it has no effect on the {} tree without {}", builder, condition(row));
+    return fmt::format("it has no effect on the {} tree without {}", builder,
+                       condition(row, builder, o));
   return "";
 }
 

@@ -84,6 +84,10 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"presplit_priority", d.presplit_by_overlap ? "overlap" : "area"},
       {"epo_weight", d.epo_depth_weight ? (*d.epo_depth_weight ? "depth" : "plain") : "auto"},
       {"epo_min_refs", std::to_string(d.epo_min_refs)},
+      {"lookahead_depth", std::to_string(d.lookahead_depth)},
+      {"lookahead_candidates", std::to_string(d.lookahead_candidates)},
+      {"lookahead_cost", d.lookahead_epo ? "epo" : "sah"},
+      {"lookahead_frontier", d.lookahead_subtree_frontier ? "subtree" : "leaf"},
       {"threads", std::to_string(d.threads)},
       {"seed", std::to_string(d.seed)},
   };
@@ -288,8 +292,9 @@ TEST(OptionTable, AutoResolvesToTheWeightTheBuilderUses) {
 
 TEST(OptionTable, BuildersTextNamesTheFewOrTheExceptions) {
   EXPECT_EQ(option("max_leaf").builders_text(), "all");
-  EXPECT_EQ(option("alpha").builders_text(), "epo");
-  EXPECT_EQ(option("bins").builders_text(), "sah, sbvh, epo");
+  EXPECT_EQ(option("alpha").builders_text(), "epo, lookahead");
+  EXPECT_EQ(option("lookahead_depth").builders_text(), "lookahead");
+  EXPECT_EQ(option("bins").builders_text(), "sah, sbvh, epo, lookahead");
   EXPECT_EQ(option("min_leaf").builders_text(), "all but embree-low");
   EXPECT_EQ(option("ct").builders_text(), "all but median, embree-low");
   EXPECT_EQ(option("threads").builders_text(), "none");
@@ -358,9 +363,14 @@ TEST(OptionUse, UnusedReasonNamesTheBuilderAndTheMissingCondition) {
   spatial.spatial_splits = true;
   EXPECT_EQ(unused_reason(option("bins"), "sah", plain), "");
   EXPECT_EQ(unused_reason(option("spatial_splits"), "sah", plain),
-            "the sah builder does not use it (used by: epo)");
+            "the sah builder does not use it (used by: epo, lookahead)");
   EXPECT_EQ(unused_reason(option("alpha"), "embree-high", plain),
-            "the embree-high builder does not use it (used by: epo)");
+            "the embree-high builder does not use it (used by: epo, lookahead)");
+  EXPECT_NE(unused_reason(option("alpha"), "lookahead", plain).find("without --lookahead-cost epo"),
+            std::string::npos);
+  BuildOptions epo_cost;
+  epo_cost.lookahead_epo = true;
+  EXPECT_EQ(unused_reason(option("alpha"), "lookahead", epo_cost), "");
   EXPECT_NE(unused_reason(option("spatial_price"), "epo", plain).find("without spatial splits"),
             std::string::npos);
   EXPECT_EQ(unused_reason(option("spatial_price"), "epo", spatial), "");

@@ -36,7 +36,8 @@ TEST(CliOptions, BuildHelpListsEveryFlagWithItsDefault) {
 TEST(CliOptions, EveryFlagSetsItsOption) {
   TempDir dir;
   const std::string json = dir.file("m.json");
-  std::vector<std::string> args = {"metrics", kRoom, "--builder", "epo", "--json", json};
+  // lookahead with --lookahead-cost epo (other_value's choice) reads every option.
+  std::vector<std::string> args = {"metrics", kRoom, "--builder", "lookahead", "--json", json};
   BuildOptions want;
   for (const BuildOption& row : build_options()) {
     const std::string v = other_value(row);
@@ -119,7 +120,11 @@ TEST(CliOptions, AnOptionNoBuiltTreeUsesIsRefused) {
   const std::vector<Case> cases = {
       {{"build", kRoom, "--builder", "sah", "--spatial-splits", "--presplit-budget", "2", "-o",
         bvh},
-       "option --spatial-splits = true: the sah builder does not use it (used by: epo)"},
+       "option --spatial-splits = true: the sah builder does not use it (used by: epo, "
+       "lookahead)"},
+      {{"build", kRoom, "--builder", "lookahead", "--alpha", "0.5", "-o", bvh},
+       "option --alpha = 0.5: it has no effect on the lookahead tree without "
+       "--lookahead-cost epo"},
       {{"build", kRoom, "--builder", "epo", "--spatial-price", "3", "-o", bvh},
        "option --spatial-price = 3: it has no effect on the epo tree without spatial splits"},
       {{"compare", kRoom, "--builders", "sah,median", "--alpha", "0.5"},

@@ -216,8 +216,9 @@ TEST(ExperimentConfig, RaySeedsAreExactIntegers) {
 }
 
 TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
-  std::string text = scene + rays + "[[builder]]\nname = \"epo\"\n";
-  std::string label = "epo";
+  // lookahead with lookahead_cost epo reads every option of the grid.
+  std::string text = scene + rays + "[[builder]]\nname = \"lookahead\"\n";
+  std::string label = "lookahead";
   for (const std::string& key : grid_parameters()) {
     const BuildOption& row = *find_build_option(key);
     const std::string v = test::other_value(row);

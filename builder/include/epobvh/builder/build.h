@@ -16,7 +16,7 @@ struct BuilderInfo {
   std::string description;
 };
 
-// sah, sweep, median, sbvh, embree-low, embree-medium, embree-high, epo.
+// sah, sweep, median, sbvh, embree-low, embree-medium, embree-high, epo, lookahead.
 const std::vector<BuilderInfo>& builders();
 
 // Builds a tree over `triangles` (which must be non-empty, finite). Throws InputError for an

@@ -31,5 +31,9 @@ struct EpoBuildStats {
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options);
 Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
               EpoBuildStats& stats);
+// The `lookahead` builder under the `epo` builder's cost (lookahead_cost epo): the candidates of
+// every node scored on temporary subtrees (lookahead_search.h).
+Bvh build_lookahead_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
+                        EpoBuildStats& stats);
 
 }  // namespace epobvh

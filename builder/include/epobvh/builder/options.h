@@ -36,6 +36,15 @@ struct BuildOptions {
   // epo_min_refs: nodes of fewer references are split by the SAH alone. 0 (auto): 32 with object
   // splits, 1 (every node EPO-aware) with spatial splits (docs/builder.md).
   int epo_min_refs = 0;
+  // The `lookahead` builder (docs/builder.md, "Look-ahead"): the cheapest lookahead_candidates
+  // splits of a node are scored on temporary subtrees of lookahead_depth levels, under the SAH or
+  // (lookahead_cost epo) the `epo` builder's cost with its options.
+  int lookahead_depth = 4;
+  int lookahead_candidates = 4;
+  bool lookahead_epo = false;
+  // lookahead_frontier subtree|leaf: the temporary subtrees' frontier priced as the subtrees it
+  // will become (sah_cost.h's subtree_cost_per_area), or as leaves.
+  bool lookahead_subtree_frontier = true;
   int threads = 0;         // 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // of the rays: no builder is random
 };

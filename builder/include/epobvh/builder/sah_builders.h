@@ -23,6 +23,11 @@ struct SpatialBuildStats {
 Bvh build_sbvh(const std::vector<Triangle>& triangles, const BuildOptions& options,
                SpatialBuildStats* stats = nullptr);
 
+// The `lookahead` builder under the SAH: binned SAH, or SBVH with spatial_splits, with the
+// candidates of every node scored on temporary subtrees (lookahead_search.h).
+Bvh build_lookahead_sah(const std::vector<Triangle>& triangles, const BuildOptions& options,
+                        SpatialBuildStats* stats = nullptr);
+
 // The spatial layer's options from the build options, at an absolute reference price.
 SpatialOptions spatial_options(const BuildOptions& o, double absolute_price);
 

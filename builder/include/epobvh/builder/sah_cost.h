@@ -4,10 +4,23 @@
 //   c_t A(n) + c_i (A(l) |l| + A(r) |r|),
 // a leaf costs c_i |n| A(n). It is the greedy local form of the SAH of Aila et al. 2013 eq. 1.
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
 #include "epobvh/builder/split_cost.h"
 #include "epobvh/core/cost.h"
 
 namespace epobvh {
+
+// What a ray through the box of n references costs per unit of its area once they are a subtree:
+// c_i n as a leaf, or about a root-to-leaf path of a balanced tree of leaves of L = max_leaf,
+// c_t (1 + 2 log2(n / L)) + c_i L, whichever is less. It prices a subtree before it is built.
+inline double subtree_cost_per_area(std::size_t n, CostConstants c, int max_leaf) {
+  const double leaf = c.c_i * double(n);
+  if (n <= std::size_t(max_leaf)) return leaf;
+  return std::min(leaf, c.c_t * (1 + 2 * std::log2(double(n) / max_leaf)) + c.c_i * max_leaf);
+}
 
 struct SahCost : StatelessCost {
   CostConstants cost;

@@ -92,15 +92,30 @@ struct SpatialSearch {
 
   std::optional<Split> find(const NodeInfo& node, const C& cost,
                             const typename C::State& state) const {
+    BinVector<Split> best = candidates(node, cost, state, 1);
+    if (best.empty()) return std::nullopt;
+    return std::move(best.front());
+  }
+
+  // The k cheapest object splits and the best spatial split, if it beats the best object split:
+  // at most k, cheapest first, the first what find() returns.
+  BinVector<Split> candidates(const NodeInfo& node, const C& cost, const typename C::State& state,
+                              std::size_t k) const {
     const typename C::Context ctx = cost.context(node, state, object.bins_for(node.size()));
-    const auto best = object.find(node, cost, state, ctx);
-    if (!best) return std::nullopt;
-    Split s{*best, std::nullopt, best->cost, best->notes};
+    BinVector<Split> out;
+    for (auto& o : object.candidates(node, cost, state, ctx, k))
+      out.push_back(Split{o, std::nullopt, o.cost, o.notes});
+    if (out.empty()) return out;
+    Split s = out.front();
     // SBVH's test: spatial splits pay where the best object split's boxes overlap.
-    const double overlap = double(intersect(best->left, best->right).area());
+    const double overlap = double(intersect(s.object.left, s.object.right).area());
     if (node.size() > 1 && overlap > options.overlap_threshold * root_area)
       for (int axis = 0; axis < 3; ++axis) try_axis(node, cost, state, ctx, axis, s);
-    return s;
+    if (s.plane) {
+      if (out.size() == k) out.pop_back();
+      out.insert(out.begin(), std::move(s));
+    }
+    return out;
   }
 
   Children partition(const NodeInfo& node, const Split& split) const {
@@ -147,5 +162,12 @@ struct SpatialSearch {
     }
   }
 };
+
+// The search without its log, for trees that are built only to be scored (look-ahead).
+template <SplitCost C, typename Object>
+SpatialSearch<C, Object> without_log(SpatialSearch<C, Object> s) {
+  s.log = nullptr;
+  return s;
+}
 
 }  // namespace epobvh

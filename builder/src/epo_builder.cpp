@@ -156,7 +156,7 @@ Bvh build_lookahead_epo(const std::vector<Triangle>& triangles, const BuildOptio
                         EpoBuildStats& stats) {
   const Lookahead<EpoCost> wrap{options.lookahead_depth, options.lookahead_candidates,
                                 options.min_leaf, options.max_leaf,
-                                options.lookahead_subtree_frontier, options.cost};
+                                options.lookahead_subtree_frontier};
   return finish(triangles, options, stats, wrap);
 }
 

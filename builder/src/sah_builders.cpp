@@ -73,7 +73,7 @@ Bvh build_lookahead_sah(const std::vector<Triangle>& triangles, const BuildOptio
                         SpatialBuildStats* stats) {
   const Lookahead<SahCost> wrap{options.lookahead_depth, options.lookahead_candidates,
                                 options.min_leaf, options.max_leaf,
-                                options.lookahead_subtree_frontier, options.cost};
+                                options.lookahead_subtree_frontier};
   if (!options.spatial_splits) return binned_sah(triangles, options, wrap);
   return sbvh(triangles, options, stats, wrap);
 }

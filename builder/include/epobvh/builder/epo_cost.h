@@ -160,6 +160,9 @@ struct EpoCost {
 };
 static_assert(SplitCost<EpoCost>);
 
+inline const SahCost& sah_part(const EpoCost& c) { return c.sah; }
+inline double sah_share(const EpoCost& c) { return 1 - c.alpha; }
+
 // The foreign list of `child` (sibling of `sibling`) under a parent with foreign list `parent`:
 // the parent's foreign triangles and the sibling's triangles outside Q(child), each kept when its
 // piece in the child's box has positive area, with that piece's histograms on a grid of h slabs

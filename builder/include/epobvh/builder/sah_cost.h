@@ -45,4 +45,9 @@ struct SahCost : StatelessCost {
 };
 static_assert(BoxCountCost<SahCost>);
 
+// The SAH term of a cost and its weight there: what the look-ahead builds its temporary subtrees
+// by and corrects (lookahead_search.h).
+inline const SahCost& sah_part(const SahCost& c) { return c; }
+inline double sah_share(const SahCost&) { return 1.0; }
+
 }  // namespace epobvh

@@ -163,11 +163,4 @@ struct SpatialSearch {
   }
 };
 
-// The search without its log, for trees that are built only to be scored (look-ahead).
-template <SplitCost C, typename Object>
-SpatialSearch<C, Object> without_log(SpatialSearch<C, Object> s) {
-  s.log = nullptr;
-  return s;
-}
-
 }  // namespace epobvh

@@ -139,9 +139,21 @@ struct BinnedSearch {
   // The same with the node's context built by the caller (the spatial layer shares it).
   std::optional<Split> find(const NodeInfo& node, const C& cost, const typename C::State& state,
                             const typename C::Context& ctx) const {
-    BinVector<Split> best = candidates(node, cost, state, ctx, 1);
-    if (best.empty()) return std::nullopt;
-    return std::move(best.front());
+    const BinMapping map(node, bins_for(node.size()));
+    const AxisBins<C> b = bin_references(node, map, cost, ctx);
+    std::optional<Split> best;
+    std::optional<ScoredSides<C>> sides;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (map.scale[axis] == 0.0f) continue;
+      sweep_bins(node, cost, state, ctx, axis, b.axis[axis],
+                 [&](int bin, double s, const typename C::Bin& l, const typename C::Bin& r) {
+                   if (best && !(s < best->cost)) return;
+                   best = Split{map, axis, bin, s, l.box, r.box, {}};
+                   sides = ScoredSides<C>{s, l, r};
+                 });
+    }
+    if (best) best->notes = cost.notes(node, state, ctx, sides->left, sides->right);
+    return best;
   }
 
   BinVector<Split> candidates(const NodeInfo& node, const C& cost, const typename C::State& state,
@@ -150,7 +162,8 @@ struct BinnedSearch {
   }
 
   // The k cheapest candidates, cheapest first; among equal costs the one enumerated first (axis
-  // x, y, z, planes from low to high) comes first, so the first is what find() returns.
+  // x, y, z, planes from low to high) comes first, so the first is what find() returns (find()
+  // is this with k = 1, kept apart because it is the builders' hot path).
   BinVector<Split> candidates(const NodeInfo& node, const C& cost, const typename C::State& state,
                               const typename C::Context& ctx, std::size_t k) const {
     const BinMapping map(node, bins_for(node.size()));
@@ -162,15 +175,17 @@ struct BinnedSearch {
       sweep_bins(node, cost, state, ctx, axis, b.axis[axis],
                  [&](int bin, double s, const typename C::Bin& l, const typename C::Bin& r) {
                    if (best.size() == k && !(s < best.back().cost)) return;
-                   std::size_t at = best.size();
-                   while (at > 0 && s < best[at - 1].cost) --at;
-                   if (best.size() == k) {
-                     best.pop_back();
-                     sides.pop_back();
+                   if (best.size() < k) {
+                     best.emplace_back();
+                     sides.emplace_back();
                    }
-                   best.insert(best.begin() + std::ptrdiff_t(at),
-                               Split{map, axis, bin, s, l.box, r.box, {}});
-                   sides.insert(sides.begin() + std::ptrdiff_t(at), ScoredSides<C>{s, l, r});
+                   std::size_t at = best.size() - 1;  // shift the dearer ones down
+                   for (; at > 0 && s < best[at - 1].cost; --at) {
+                     best[at] = best[at - 1];
+                     sides[at] = sides[at - 1];
+                   }
+                   best[at] = Split{map, axis, bin, s, l.box, r.box, {}};
+                   sides[at] = ScoredSides<C>{s, l, r};
                  });
     }
     for (std::size_t i = 0; i < best.size(); ++i)

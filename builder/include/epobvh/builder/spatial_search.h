@@ -103,8 +103,14 @@ struct SpatialSearch {
                               std::size_t k) const {
     const typename C::Context ctx = cost.context(node, state, object.bins_for(node.size()));
     BinVector<Split> out;
-    for (auto& o : object.candidates(node, cost, state, ctx, k))
+    auto take = [&](const typename Object::Split& o) {
       out.push_back(Split{o, std::nullopt, o.cost, o.notes});
+    };
+    if (k == 1) {  // the builders' hot path
+      if (auto o = object.find(node, cost, state, ctx)) take(*o);
+    } else {
+      for (const auto& o : object.candidates(node, cost, state, ctx, k)) take(o);
+    }
     if (out.empty()) return out;
     Split s = out.front();
     // SBVH's test: spatial splits pay where the best object split's boxes overlap.

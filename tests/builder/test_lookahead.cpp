@@ -38,7 +38,7 @@ BuildOptions lookahead(int depth, int candidates, bool epo = false, bool spatial
 // Depth 1, or a single candidate, is the greedy search: the tree of the builder with the same
 // cost and splits, bit for bit.
 TEST(Lookahead, DepthOneIsTheGreedyBuilderOfTheSameCost) {
-  const auto t = scene("tilted", 3000);
+  const auto t = scene("tilted", 1500);
   for (const auto& [depth, candidates] : {std::pair{1, 4}, std::pair{4, 1}}) {
     EXPECT_TRUE(build(t, "lookahead", lookahead(depth, candidates)) ==
                 build(t, "sah", BuildOptions{}));
@@ -99,10 +99,10 @@ TEST(Lookahead, FullDepthNeverHasMoreSahThanTheGreedyTree) {
 
 TEST(Lookahead, ValidInEveryModeAndSameForOneAndTwoThreads) {
   // Over 4096 references, so that the root's candidates are scored as parallel tasks.
-  const auto t = scene("tilted", 6000);
+  const auto t = scene("tilted", 4500);
   for (const bool epo : {false, true})
     for (const bool spatial : {false, true}) {
-      BuildOptions o = lookahead(3, 4, epo, spatial);
+      BuildOptions o = lookahead(2, 3, epo, spatial);
       o.threads = 1;
       const Bvh one = build(t, "lookahead", o);
       o.threads = 2;

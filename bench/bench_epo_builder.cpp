@@ -1,9 +1,9 @@
 // The `epo` builder beside the baselines on the same scenes and rays: SAH, exact EPO (and the
 // builder's own estimate of it), references per triangle, build time, and the measured cost per
-// diffuse and primary ray of the counting traversal, with the diffuse cost as a ratio to
-// embree-high. Prints a Markdown table for docs/results.md.
+// diffuse and primary ray of the counting traversal (and ao ray with --ao), with the diffuse cost
+// as a ratio to embree-high. Prints a Markdown table for docs/results.md.
 //
-//   bench_epo_builder [--threads N] [--rays N] [--config NAME]... [SCENE...]
+//   bench_epo_builder [--threads N] [--rays N] [--ao] [--config NAME]... [SCENE...]
 //
 // A config is a builder name, or NAME:KEY=VALUE,... with the keys and values of the option table
 // (option_table.h, docs/cli.md), e.g. epo:alpha=0.25,spatial_splits=true,presplit_budget=0.1.
@@ -41,6 +41,7 @@ namespace {
 struct Args {
   int threads = 0;
   std::uint64_t rays = 1000000;
+  bool ao = false;
   std::vector<std::string> configs, scenes;
 };
 
@@ -51,6 +52,9 @@ Args parse(int argc, char** argv) {
   bench::add_threads(app, a.threads);
   app.add_option("--rays", a.rays, "diffuse and primary rays per scene")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--ao", a.ao,
+               "also as many ao rays (any-hit, a tenth of the scene diagonal long) and their "
+               "cost");
   bench::add_repeated(app, "--config", a.configs,
                       "a builder, or BUILDER:KEY=VALUE,... with the option table's keys "
                       "(repeatable; default: sah, sweep, embree-medium, embree-high, epo at "
@@ -76,8 +80,9 @@ void bench_scene(const std::string& spec, const Args& a) {
   const std::string name =
       spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::path(spec).stem().stem().string();
   ThreadLimit limit(a.threads);
-  const std::string ray_spec =
+  std::string ray_spec =
       fmt::format("diffuse:{},primary:1000x{}", a.rays, std::max<std::uint64_t>(1, a.rays / 1000));
+  if (a.ao) ray_spec += fmt::format(",ao:{}", a.rays);
   const std::vector<RaySet> sets = generate_rays(tris, parse_ray_spec(ray_spec), RayOptions{});
   double high_diffuse = 0;
   for (const std::string& config : a.configs) {
@@ -94,8 +99,8 @@ void bench_scene(const std::string& spec, const Args& a) {
     if (builder == "epo") spatial = {stats.builds, stats.spatial_price};
     const EpoResult e = epo(bvh, tris);
     const Traverser tree(bvh, tris);
-    double cost[2] = {0, 0};
-    for (std::size_t i = 0; i < sets.size() && i < 2; ++i)
+    double cost[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < sets.size(); ++i)
       cost[i] = ray_stats(sets[i], trace(tree, sets[i]), o.cost).mean_cost;
     if (config == "embree-high") high_diffuse = cost[0];
     const std::string estimate =
@@ -105,10 +110,11 @@ void bench_scene(const std::string& spec, const Args& a) {
     const std::string builds = spatial.builds > 1 ? fmt::format(" ({} builds, price {:.3g})",
                                                                 spatial.builds, spatial.price)
                                                   : std::string();
-    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f%s | %.2f | %.2f | %.2f | %s |\n", name.c_str(),
-                config.c_str(), sah(bvh, o.cost), e.epo, estimate.c_str(),
+    const std::string ao = a.ao ? fmt::format(" {:.2f} |", cost[2]) : std::string();
+    std::printf("| %s | %s | %.2f | %.3f | %s | %.3f%s | %.2f | %.2f | %.2f |%s %s |\n",
+                name.c_str(), config.c_str(), sah(bvh, o.cost), e.epo, estimate.c_str(),
                 double(bvh.refs.size()) / double(tris.size()), builds.c_str(), build_s, cost[0],
-                cost[1], ratio.c_str());
+                cost[1], ao.c_str(), ratio.c_str());
     std::fflush(stdout);
   }
 }
@@ -135,6 +141,7 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(1000 * std::max<std::uint64_t>(1, a.rays / 1000)));
   std::printf(
       "| scene | builder | SAH | EPO | EPO est. | refs/tri | build s | diffuse cost | primary "
-      "cost | diffuse / embree-high |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "cost |%s diffuse / embree-high |\n|---|---|---:|---:|---:|---:|---:|---:|---:|%s---:|\n",
+      a.ao ? " ao cost |" : "", a.ao ? "---:|" : "");
   for (const std::string& s : a.scenes) bench_scene(s, a);
 }

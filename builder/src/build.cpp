@@ -7,6 +7,7 @@
 #include "epobvh/builder/embree_builder.h"
 #include "epobvh/builder/epo_builder.h"
 #include "epobvh/builder/option_table.h"
+#include "epobvh/builder/reinsertion.h"
 #include "epobvh/builder/sah_builders.h"
 #include "epobvh/core/coordinate_range.h"
 #include "epobvh/core/error.h"
@@ -48,7 +49,7 @@ const std::vector<Entry>& registry() {
 std::string names() {
   std::string s;
   for (const Entry& e : registry()) s += (s.empty() ? "" : ", ") + e.info.name;
-  return s;
+  return s + fmt::format(", each optionally with {}", kOptSuffix);
 }
 
 }  // namespace
@@ -60,6 +61,21 @@ const std::vector<BuilderInfo>& builders() {
     return v;
   }();
   return infos;
+}
+
+BuilderName split_builder_name(std::string_view name) {
+  if (name.ends_with(kOptSuffix)) return {name.substr(0, name.size() - kOptSuffix.size()), true};
+  return {name, false};
+}
+
+const std::vector<std::string>& builder_names() {
+  static const std::vector<std::string> v = [] {
+    std::vector<std::string> names;
+    for (const Entry& e : registry()) names.push_back(e.info.name);
+    for (const Entry& e : registry()) names.push_back(e.info.name + std::string(kOptSuffix));
+    return names;
+  }();
+  return v;
 }
 
 void check(const BuildOptions& o) {
@@ -90,10 +106,13 @@ Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,
           const BuildOptions& options) {
   check(options);
   check(triangles);
+  const BuilderName name = split_builder_name(builder);
   for (const Entry& e : registry()) {
-    if (e.info.name != builder) continue;
+    if (e.info.name != name.base) continue;
     ThreadLimit limit(options.threads);
-    return e.fn(triangles, options);
+    Bvh bvh = e.fn(triangles, options);
+    if (!name.optimized) return bvh;
+    return optimize_reinsertion(bvh, triangles, reinsertion_options(options)).bvh;
   }
   throw InputError(fmt::format("unknown builder '{}'; valid builders: {}", builder, names()));
 }

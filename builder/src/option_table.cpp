@@ -131,11 +131,14 @@ BuildOption set_in(ConfigTable table, BuildOption r) {
 }
 
 bool spatial(std::string_view builder, const BuildOptions& o) {
-  return builder == "sbvh" || o.spatial_splits;
+  return split_builder_name(builder).base == "sbvh" || o.spatial_splits;
 }
+bool scoring_epo(std::string_view, const BuildOptions& o) { return o.opt_alpha > 0; }
 bool presplitting(std::string_view, const BuildOptions& o) { return o.presplit_budget > 0; }
 
 const Builders all = {"all"};
+// Every builder with the +opt suffix.
+const Builders optimized = {kOptSuffix};
 const Builders epo = {"epo"};
 const Builders spatial_users = {"sbvh", "epo"};
 // median cuts at the object median, embree-low sorts by Morton code: no costs, no bins.
@@ -198,6 +201,12 @@ std::vector<BuildOption> rows() {
       integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
               "nodes of fewer references are split by the SAH alone, without EPO estimate; "
               "auto: 32 with object splits, 1 (all nodes) with spatial splits"),
+      number("opt_alpha", &O::opt_alpha, {0, 1}, optimized,
+             "EPO weight of the predictor p that reinsertion optimises (0: the SAH alone)"),
+      integer("opt_iterations", &O::opt_iterations, {1, 1e6}, optimized,
+              "at most this many rounds of reinsertion; a round gaining under 1e-4 of p stops"),
+      when(scoring_epo, integer("opt_candidates", &O::opt_candidates, {1, 1024}, optimized,
+                                "positions of least SAH per move whose exact p is compared")),
       set_in(ConfigTable::none,
              integer("threads", &O::threads, {0, 65536, false, "all cores"}, {},
                      "worker threads; every tree and result is the same for every value")),
@@ -253,11 +262,14 @@ std::string BuildOption::flag() const {
 }
 
 bool BuildOption::used_by(std::string_view builder) const {
-  return std::any_of(builders.begin(), builders.end(),
-                     [&](std::string_view b) { return b == "all" || b == builder; });
+  const BuilderName name = split_builder_name(builder);
+  return std::any_of(builders.begin(), builders.end(), [&](std::string_view b) {
+    return b == "all" || b == name.base || (b == kOptSuffix && name.optimized);
+  });
 }
 
 std::string BuildOption::builders_text() const {
+  if (builders == optimized) return fmt::format("any with {}", kOptSuffix);
   std::vector<std::string> users, others;
   for (const BuilderInfo& b : epobvh::builders())
     (used_by(b.name) ? users : others).push_back(b.name);
@@ -411,6 +423,7 @@ namespace {
 std::string_view condition(const BuildOption& row) {
   if (row.matters == spatial) return "spatial splits (--spatial-splits, or the sbvh builder)";
   if (row.matters == presplitting) return "a pre-split budget (--presplit-budget > 0)";
+  if (row.matters == scoring_epo) return "EPO in the optimised objective (--opt-alpha > 0)";
   return "other options";
 }
 
@@ -430,8 +443,8 @@ std::vector<std::string> option_conflicts(std::string_view builder, const BuildO
   // Pre-split pieces count against the cap before any spatial split is tried (docs/builder.md),
   // so a cap at or below 1 + budget leaves the spatial splits no reference to add.
   std::vector<std::string> v;
-  if (builder == "epo" && o.spatial_splits && o.presplit_budget > 0 && o.max_refs > 0 &&
-      o.max_refs <= 1 + o.presplit_budget)
+  if (split_builder_name(builder).base == "epo" && o.spatial_splits && o.presplit_budget > 0 &&
+      o.max_refs > 0 && o.max_refs <= 1 + o.presplit_budget)
     v.push_back(fmt::format(
         "--max-refs {} leaves no room for spatial splits: the --presplit-budget {} pieces "
         "already make up to {} references per triangle (raise --max-refs above {}, or 0 for no "

@@ -256,9 +256,11 @@ std::vector<const BuildOption*> written_options(const Reader& r) {
 void check_builder_name(const Reader& r, const std::string& name) {
   std::vector<std::string> names;
   for (const BuilderInfo& b : builders()) names.push_back(b.name);
-  if (std::find(names.begin(), names.end(), name) == names.end())
+  const std::vector<std::string>& valid = builder_names();
+  if (std::find(valid.begin(), valid.end(), name) == valid.end())
     r.fail(r.get("name"), "name",
-           fmt::format("unknown builder '{}'; valid: {}", name, fmt::join(names, ", ")));
+           fmt::format("unknown builder '{}'; valid: {}, each optionally with {}", name,
+                       fmt::join(names, ", "), kOptSuffix));
 }
 
 // An option that changes no tree of the grid would only multiply identical trees: an error.

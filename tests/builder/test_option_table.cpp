@@ -56,7 +56,8 @@ TEST(OptionTable, KeysAreSnakeCaseAndFlagsAreTheKeysWithDashes) {
     EXPECT_EQ(row.flag(), flag);
     EXPECT_FALSE(row.help.empty()) << row.key;
     for (std::string_view b : row.builders)
-      EXPECT_TRUE(b == "all" || names.count(std::string(b))) << row.key << ": " << b;
+      EXPECT_TRUE(b == "all" || b == kOptSuffix || names.count(std::string(b)))
+          << row.key << ": " << b;
     EXPECT_EQ(find_build_option(row.key), &row);
   }
   EXPECT_EQ(option("presplit_budget").flag(), "--presplit-budget");
@@ -84,6 +85,9 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"presplit_priority", d.presplit_by_overlap ? "overlap" : "area"},
       {"epo_weight", d.epo_depth_weight ? (*d.epo_depth_weight ? "depth" : "plain") : "auto"},
       {"epo_min_refs", std::to_string(d.epo_min_refs)},
+      {"opt_alpha", num(d.opt_alpha)},
+      {"opt_iterations", std::to_string(d.opt_iterations)},
+      {"opt_candidates", std::to_string(d.opt_candidates)},
       {"threads", std::to_string(d.threads)},
       {"seed", std::to_string(d.seed)},
   };
@@ -290,6 +294,7 @@ TEST(OptionTable, BuildersTextNamesTheFewOrTheExceptions) {
   EXPECT_EQ(option("max_leaf").builders_text(), "all");
   EXPECT_EQ(option("alpha").builders_text(), "epo");
   EXPECT_EQ(option("bins").builders_text(), "sah, sbvh, epo");
+  EXPECT_EQ(option("opt_alpha").builders_text(), "any with +opt");
   EXPECT_EQ(option("min_leaf").builders_text(), "all but embree-low");
   EXPECT_EQ(option("ct").builders_text(), "all but median, embree-low");
   EXPECT_EQ(option("threads").builders_text(), "none");

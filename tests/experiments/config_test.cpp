@@ -216,8 +216,8 @@ TEST(ExperimentConfig, RaySeedsAreExactIntegers) {
 }
 
 TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
-  std::string text = scene + rays + "[[builder]]\nname = \"epo\"\n";
-  std::string label = "epo";
+  std::string text = scene + rays + "[[builder]]\nname = \"epo+opt\"\n";
+  std::string label = "epo+opt";
   for (const std::string& key : grid_parameters()) {
     const BuildOption& row = *find_build_option(key);
     const std::string v = test::other_value(row);

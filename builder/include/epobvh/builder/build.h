@@ -19,8 +19,20 @@ struct BuilderInfo {
 // sah, sweep, median, sbvh, embree-low, embree-medium, embree-high, epo.
 const std::vector<BuilderInfo>& builders();
 
-// Builds a tree over `triangles` (which must be non-empty, finite). Throws InputError for an
-// unknown builder name (listing the valid ones) or invalid options (naming the option).
+// A builder name is one of builders(), or one with the suffix "+opt" ("embree-high+opt"): that
+// builder's tree then optimised by reinsertion (reinsertion.h) with the opt_* options.
+inline constexpr std::string_view kOptSuffix = "+opt";
+struct BuilderName {
+  std::string_view base;
+  bool optimized = false;
+};
+BuilderName split_builder_name(std::string_view name);
+// Every valid name: builders() and each with "+opt".
+const std::vector<std::string>& builder_names();
+
+// Builds a tree over `triangles` (which must be non-empty, finite), optimised after with "+opt".
+// Throws InputError for an unknown builder name (listing the valid ones) or invalid options (naming
+// the option).
 Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,
           const BuildOptions& options);
 

@@ -36,6 +36,11 @@ struct BuildOptions {
   // epo_min_refs: nodes of fewer references are split by the SAH alone. 0 (auto): 32 with object
   // splits, 1 (every node EPO-aware) with spatial splits (docs/builder.md).
   int epo_min_refs = 0;
+  // The reinsertion optimiser of the `+opt` builders (reinsertion.h): the predictor's alpha it
+  // optimises, its rounds at most, the positions per move whose exact p it compares.
+  double opt_alpha = 0.5;
+  int opt_iterations = 20;
+  int opt_candidates = 8;
   int threads = 0;         // 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // of the rays: no builder is random
 };

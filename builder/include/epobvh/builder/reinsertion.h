@@ -1,0 +1,68 @@
+#pragma once
+// Reinsertion optimisation of any tree (Bittner, Hapala and Havran 2013) steered by the predictor
+// p = (1 - alpha) SAH + alpha EPO instead of the SAH alone: remove a node X (its parent P goes, its
+// sibling takes P's place) and insert it as the sibling of the node T where p drops most, under a
+// new node N. The SAH's branch and bound on the induced cost finds the best few positions T; with
+// alpha > 0 the exact change of p picks among them, so EPO enters where a subtree goes, not only
+// whether a move is kept. Only the nodes between the two positions and their lowest common
+// ancestor, N and P change their box or Q(n), so a move's EPO change is a few exact area queries
+// (SurfaceIndex). docs/builder.md has the details.
+//
+// Moves are made one after another in a fixed order: the tree is the same for any thread count,
+// unless a time limit stops the run (then it depends on the machine's speed).
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "epobvh/builder/options.h"
+#include "epobvh/core/bvh.h"
+#include "epobvh/core/cost.h"
+#include "epobvh/core/triangle.h"
+
+namespace epobvh {
+
+struct ReinsertionOptions {
+  CostConstants cost;
+  double alpha = 0.5;   // 0: the SAH alone, with no EPO work at all
+  int iterations = 20;  // at most; a round that gains less than min_gain stops earlier
+  int candidates = 8;   // positions of least SAH whose exact p is compared (alpha > 0)
+  // The share of the nodes removed and reinserted per round, the costliest first.
+  double batch = 0.05;
+  double min_gain = 1e-4;  // relative gain of p per round
+  double time_limit = 0;   // seconds; 0: none. A limit makes the tree depend on the machine.
+};
+
+// The objective's terms. epo is 0 when alpha is 0 (not computed).
+struct Objective {
+  double sah = 0, epo = 0, p = 0;
+};
+
+struct ReinsertionRound {
+  int round = 0;  // 1-based
+  std::size_t moves = 0;
+  Objective objective;  // the optimiser's bookkeeping after the round
+  double seconds = 0;   // since the start
+};
+
+struct ReinsertionResult {
+  Bvh bvh;
+  Objective input, output;  // exact, of the input tree and of the tree returned
+  // The optimiser's incremental bookkeeping of its last tree: output's terms, where every
+  // triangle lies whole in the one leaf that references it (with duplicated or clipped references
+  // the moves are scored as if each reference's piece were a triangle of its own).
+  Objective tracked;
+  std::vector<ReinsertionRound> rounds;
+  std::size_t moves = 0;
+  bool kept_input = false;  // the optimised tree was not better (floating error): bvh is the input
+};
+
+// `progress` is called after every round.
+ReinsertionResult optimize_reinsertion(
+    const Bvh& bvh, const std::vector<Triangle>& triangles, const ReinsertionOptions& options,
+    const std::function<void(const ReinsertionRound&)>& progress = nullptr);
+
+// The reinsertion options of the build options (opt_alpha, opt_iterations, opt_candidates).
+ReinsertionOptions reinsertion_options(const BuildOptions& o);
+
+}  // namespace epobvh

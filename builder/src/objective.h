@@ -1,0 +1,19 @@
+#pragma once
+// The exact SAH and EPO of a tree inside the builder, which may not use the metrics library: what
+// the reinsertion optimiser compares its input and its output by.
+
+#include <vector>
+
+#include "epobvh/builder/reinsertion.h"
+#include "epobvh/builder/surface_index.h"
+
+namespace epobvh {
+
+// Unnormalised SAH term of one node: c_t A(n), or c_i |n| A(n).
+double sah_term(const BvhNode& node, const CostConstants& cost);
+
+// The objective of `bvh`; EPO only when `index` is given (alpha > 0).
+Objective exact_objective(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                          const SurfaceIndex* index, const CostConstants& cost, double alpha);
+
+}  // namespace epobvh

@@ -7,15 +7,22 @@
 #include <sstream>
 #include <string>
 
+#include "epobvh/builder/build.h"
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/error.h"
 
 namespace epobvh::bench {
 
-// The builder of `config`; its options are set in `o`.
-inline std::string configure(const std::string& config, BuildOptions& o) {
+// The builder of `config`; its options are set in `o`. A "+opt" suffix may follow the options too
+// ("epo:spatial_splits=true+opt"): it belongs to the builder.
+inline std::string configure(std::string config, BuildOptions& o) {
   const auto colon = config.find(':');
   if (colon == std::string::npos) return config;
+  std::string suffix;
+  if (config.ends_with(kOptSuffix)) {
+    suffix = kOptSuffix;
+    config.resize(config.size() - suffix.size());
+  }
   std::stringstream ss(config.substr(colon + 1));
   for (std::string kv; std::getline(ss, kv, ',');) {
     try {
@@ -24,7 +31,7 @@ inline std::string configure(const std::string& config, BuildOptions& o) {
       throw InputError(fmt::format("{}: {}", config, e.what()));
     }
   }
-  return config.substr(0, colon);
+  return config.substr(0, colon) + suffix;
 }
 
 }  // namespace epobvh::bench

@@ -29,7 +29,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("SCENES", args->scenes, "scene files or builtin:KIND?tris=N&seed=S")->required();
   cmd->add_option("--builders", args->builders, "builders to compare (default: all)")
       ->delimiter(',')
-      ->check(CLI::IsMember(all_builders()));
+      ->check(CLI::IsMember(builder_names()));
   builds_with(*cmd, [args = args.get()] { return args->builders; });
   add_json_output(*cmd, args->json, "the rows");
   add_tree_options(*cmd, *args);

@@ -7,6 +7,7 @@ namespace epobvh::cli {
 
 void add_scene_command(CLI::App& app);
 void add_build_command(CLI::App& app);
+void add_optimize_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_metrics_command(CLI::App& app);
 void add_compare_command(CLI::App& app);

@@ -131,15 +131,13 @@ void add_build_options(CLI::App& cmd, BuildOptions& o,
 }
 
 CLI::Option* add_builder_option(CLI::App& cmd, std::string& name) {
-  std::vector<std::string> names;
   std::string help = "the builder:";
-  for (const BuilderInfo& b : builders()) {
-    names.push_back(b.name);
+  for (const BuilderInfo& b : builders())
     help += fmt::format("\n  {:14} {}", b.name, b.description);
-  }
+  help += fmt::format("\n  NAME{:10} that builder's tree optimised by reinsertion", kOptSuffix);
   builds_with(cmd,
               [&name] { return name.empty() ? std::vector<std::string>{} : std::vector{name}; });
-  return cmd.add_option("--builder", name, help)->check(CLI::IsMember(names));
+  return cmd.add_option("--builder", name, help)->check(CLI::IsMember(builder_names()));
 }
 
 void add_load_options(CLI::App& cmd, LoadOptions& o) {

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "epobvh 0.1.0");
   epobvh::cli::add_scene_command(app);
   epobvh::cli::add_build_command(app);
+  epobvh::cli::add_optimize_command(app);
   epobvh::cli::add_info_command(app);
   epobvh::cli::add_metrics_command(app);
   epobvh::cli::add_trace_command(app);

@@ -36,7 +36,7 @@ TEST(CliOptions, BuildHelpListsEveryFlagWithItsDefault) {
 TEST(CliOptions, EveryFlagSetsItsOption) {
   TempDir dir;
   const std::string json = dir.file("m.json");
-  std::vector<std::string> args = {"metrics", kRoom, "--builder", "epo", "--json", json};
+  std::vector<std::string> args = {"metrics", kRoom, "--builder", "epo+opt", "--json", json};
   BuildOptions want;
   for (const BuildOption& row : build_options()) {
     const std::string v = other_value(row);

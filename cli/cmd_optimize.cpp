@@ -1,0 +1,141 @@
+#include <fmt/format.h>
+
+#include <fstream>
+#include <optional>
+
+#include "commands.h"
+#include "common.h"
+#include "epobvh/builder/build.h"
+#include "epobvh/builder/reinsertion.h"
+#include "epobvh/core/bvh_io.h"
+#include "epobvh/core/error.h"
+#include "epobvh/core/parallel.h"
+#include "json.h"
+
+namespace epobvh::cli {
+
+namespace {
+
+// The proportional model's alpha of a `fit --json` file: the scene's diffuse fit, or the only fit.
+double alpha_from_fit(const std::string& path, const std::string& scene) {
+  std::ifstream in(path);
+  nlohmann::json fits;
+  try {
+    fits = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("--alpha-from {}: not JSON: {}", path, e.what()));
+  }
+  std::vector<const nlohmann::json*> usable;
+  if (fits.is_array())
+    for (const nlohmann::json& f : fits)
+      if (f.is_object() && f.contains("fit") && f["fit"]["proportional"]["alpha"].is_number())
+        usable.push_back(&f);
+  for (const nlohmann::json* f : usable)
+    if (f->value("scene", "") == scene && f->value("rays", "") == "diffuse")
+      return (*f)["fit"]["proportional"]["alpha"].get<double>();
+  if (usable.size() == 1) return (*usable[0])["fit"]["proportional"]["alpha"].get<double>();
+  throw InputError(fmt::format(
+      "--alpha-from {}: {} fits with an alpha and none for scene '{}' and diffuse rays (a file "
+      "of `epobvh fit --json`, docs/cli.md)",
+      path, usable.size(), scene));
+}
+
+// The optimised tree's description: its builder with "+opt" and the options it used.
+std::string optimized_description(const Tree& tree, const BuildOptions& o) {
+  if (!tree.options) return tree.description + std::string(kOptSuffix);
+  BuildOptions d = *tree.options;
+  d.opt_alpha = o.opt_alpha;
+  d.opt_iterations = o.opt_iterations;
+  d.opt_candidates = o.opt_candidates;
+  const std::string base(split_builder_name(tree.builder).base);
+  return describe(base + std::string(kOptSuffix), d);
+}
+
+nlohmann::json to_json(const Objective& o) { return {{"sah", o.sah}, {"epo", o.epo}, {"p", o.p}}; }
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app) {
+  struct Args {
+    std::string spec, bvh, out, alpha_from, log;
+    BuildOptions build;
+    LoadOptions load;
+    double time_limit = 0;
+  };
+  auto [cmd, args] = add_command<Args>(
+      app, "optimize",
+      "optimise a tree by reinsertion for p = (1 - alpha) SAH + alpha EPO (docs/cli.md)");
+  add_scene_argument(*cmd, args->spec);
+  add_input_file(*cmd, "--bvh", args->bvh, "the .bvh file to optimise, built for SCENE");
+  output_path(*cmd,
+              cmd->add_option("-o,--output", args->out, "the .bvh file to write")->required());
+  static const BuildOption alpha{.key = "alpha", .kind = OptionKind::number, .range = {0, 1}};
+  static const BuildOption iterations{
+      .key = "iterations", .kind = OptionKind::integer, .range = {1, 1e6}};
+  static const BuildOption candidates{
+      .key = "candidates", .kind = OptionKind::integer, .range = {1, 1024}};
+  static const BuildOption time_limit{
+      .key = "time_limit", .kind = OptionKind::number, .range = {.min = 0, .above_min = true}};
+  CLI::Option* given_alpha = add_checked_option(
+      *cmd, alpha, [a = args.get()](const OptionValue& v) { a->build.opt_alpha = to_number(v); },
+      "the predictor's alpha to optimise (default: --opt-alpha's, docs/cli.md)");
+  input_path(*cmd, cmd->add_option("--alpha-from", args->alpha_from,
+                                   "take alpha from a `fit --json` file: the scene's diffuse fit")
+                       ->check(CLI::ExistingFile)
+                       ->excludes(given_alpha));
+  add_checked_option(
+      *cmd, iterations,
+      [a = args.get()](const OptionValue& v) { a->build.opt_iterations = int(to_number(v)); },
+      "at most this many rounds")
+      ->default_str(fmt::format("{}", BuildOptions{}.opt_iterations));
+  add_checked_option(
+      *cmd, candidates,
+      [a = args.get()](const OptionValue& v) { a->build.opt_candidates = int(to_number(v)); },
+      "positions per move whose exact p is compared")
+      ->default_str(fmt::format("{}", BuildOptions{}.opt_candidates));
+  add_checked_option(
+      *cmd, time_limit, [a = args.get()](const OptionValue& v) { a->time_limit = to_number(v); },
+      "stop after this many seconds (the tree then depends on the machine's speed)");
+  output_path(*cmd, cmd->add_option("--log", args->log, "write the objective per round as JSON"));
+  add_build_options(*cmd, args->build, {"ct", "ci", "threads"});
+  add_load_options(*cmd, args->load);
+  cmd->callback([args] {
+    const Scene scene = load(args->spec, args->load);
+    const Tree tree = get_tree(scene, "", args->bvh, args->build);
+    if (!args->alpha_from.empty())
+      args->build.opt_alpha = alpha_from_fit(args->alpha_from, scene.name);
+    ReinsertionOptions o = reinsertion_options(args->build);
+    o.time_limit = args->time_limit;
+    ThreadLimit limit(args->build.threads);
+    ReinsertionResult r;
+    {
+      Stage s(fmt::format("optimizing at alpha {}", o.alpha));
+      r = optimize_reinsertion(tree.bvh, scene.triangles, o, [&](const ReinsertionRound& round) {
+        fmt::print(stderr,
+                   "epobvh: round {}/{}: {} moves, SAH {:.4f}, EPO {:.4f}, p {:.4f}, {:.1f} s\n",
+                   round.round, o.iterations, round.moves, round.objective.sah, round.objective.epo,
+                   round.objective.p, round.seconds);
+      });
+    }
+    write_bvh(args->out,
+              {r.bvh, fingerprint(scene.triangles), optimized_description(tree, args->build)});
+    fmt::print("{}: p {:.4f} -> {:.4f} (SAH {:.4f} -> {:.4f}, EPO {:.4f} -> {:.4f}), {} moves{}\n",
+               args->out, r.input.p, r.output.p, r.input.sah, r.output.sah, r.input.epo,
+               r.output.epo, r.moves, r.kept_input ? " (no gain: the input kept)" : "");
+    if (args->log.empty()) return;
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const ReinsertionRound& round : r.rounds)
+      rounds.push_back({{"round", round.round},
+                        {"moves", round.moves},
+                        {"seconds", round.seconds},
+                        {"objective", to_json(round.objective)}});
+    write_json(args->log, {{"alpha", o.alpha},
+                           {"input", to_json(r.input)},
+                           {"output", to_json(r.output)},
+                           {"moves", r.moves},
+                           {"kept_input", r.kept_input},
+                           {"rounds", rounds}});
+  });
+}
+
+}  // namespace epobvh::cli

@@ -1,0 +1,57 @@
+// `optimize`: a tree built, optimised and read back is valid, better in p by the library's exact
+// metrics, described as a +opt tree, with a per-round log; bad options and files are refused.
+
+#include "cli_run.h"
+#include "epobvh/core/bvh_io.h"
+#include "epobvh/core/scene_io.h"
+#include "epobvh/core/validate.h"
+#include "epobvh/metrics/epo.h"
+#include "epobvh/metrics/sah.h"
+
+namespace epobvh::test {
+namespace {
+
+TEST(CliOptimize, RoundTrip) {
+  TempDir dir;
+  const std::string in = dir.file("in.bvh"), out = dir.file("out.bvh"), log = dir.file("log.json");
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "median", "-o", in}).status, 0);
+  const CliResult r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--alpha", "0.4",
+                                    "--iterations", "3", "--log", log});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const Scene scene = load_scene(kRoom);
+  const BvhFile before = read_bvh(in), after = read_bvh(out);
+  EXPECT_TRUE(validate(after.bvh, scene.triangles).empty());
+  const auto p = [&](const Bvh& b) { return 0.6 * sah(b, {}) + 0.4 * epo(b, scene.triangles).epo; };
+  EXPECT_LT(p(after.bvh), p(before.bvh));
+  EXPECT_EQ(after.builder.rfind("median+opt ", 0), 0u) << after.builder;
+  EXPECT_NE(after.builder.find("opt_alpha=0.4"), std::string::npos) << after.builder;
+  const nlohmann::json j = read_json(log);
+  EXPECT_EQ(j["alpha"], 0.4);
+  ASSERT_FALSE(j["rounds"].empty());
+  EXPECT_NEAR(j["output"]["p"].get<double>(), p(after.bvh), 1e-9 * p(after.bvh));
+  // The optimised tree reads back as a tree of the +opt builder.
+  const CliResult info = run_cli(dir, {"info", out});
+  EXPECT_EQ(info.status, 0) << describe(info);
+}
+
+TEST(CliOptimize, BadInputIsRefused) {
+  TempDir dir;
+  const std::string in = dir.file("in.bvh"), out = dir.file("out.bvh");
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "sah", "-o", in}).status, 0);
+  CliResult r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--alpha", "1.5"});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("--alpha"), std::string::npos) << r.err;
+  r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--iterations", "0"});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  const std::string junk = dir.file("fit.json");
+  std::ofstream(junk) << "not json";
+  r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--alpha-from", junk});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("--alpha-from"), std::string::npos) << r.err;
+  r = run_cli(dir, {"optimize", "builtin:tilted?tris=2000", "--bvh", in, "-o", out});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("another scene"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace epobvh::test

@@ -85,18 +85,23 @@ std::vector<double> own_areas(const Bvh& bvh, const std::vector<Triangle>& trian
 
 }  // namespace
 
+std::vector<double> areas_in_boxes(const Bvh& bvh, const SurfaceIndex& index) {
+  std::vector<double> in_box(bvh.nodes.size());
+  parallel_chunks(in_box.size(), 256, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) in_box[i] = index.area_in(bvh.nodes[i].bounds);
+  });
+  return in_box;
+}
+
 Objective exact_objective(const Bvh& bvh, const std::vector<Triangle>& triangles,
-                          const SurfaceIndex* index, const CostConstants& cost, double alpha) {
+                          const SurfaceIndex* index, const std::vector<double>& in_box,
+                          const CostConstants& cost, double alpha) {
   Objective o;
   for (const BvhNode& node : bvh.nodes) o.sah += sah_term(node, cost);
   const double root_area = bvh.root().bounds.area();
   o.sah = root_area > 0 ? o.sah / root_area : 0.0;
   if (index) {
     const std::size_t n = bvh.nodes.size();
-    std::vector<double> in_box(n);
-    parallel_chunks(n, 256, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) in_box[i] = index->area_in(bvh.nodes[i].bounds);
-    });
     const std::vector<double> own = own_areas(bvh, triangles);
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {

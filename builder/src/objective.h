@@ -12,8 +12,13 @@ namespace epobvh {
 // Unnormalised SAH term of one node: c_t A(n), or c_i |n| A(n).
 double sah_term(const BvhNode& node, const CostConstants& cost);
 
-// The objective of `bvh`; EPO only when `index` is given (alpha > 0).
+// Area(S ∩ B_n) of every node, in parallel.
+std::vector<double> areas_in_boxes(const Bvh& bvh, const SurfaceIndex& index);
+
+// The objective of `bvh`; EPO only when `index` is given (alpha > 0), from `in_box`, the nodes'
+// areas_in_boxes().
 Objective exact_objective(const Bvh& bvh, const std::vector<Triangle>& triangles,
-                          const SurfaceIndex* index, const CostConstants& cost, double alpha);
+                          const SurfaceIndex* index, const std::vector<double>& in_box,
+                          const CostConstants& cost, double alpha);
 
 }  // namespace epobvh

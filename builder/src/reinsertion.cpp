@@ -9,6 +9,7 @@
 
 #include "epobvh/builder/surface_index.h"
 #include "epobvh/core/clip.h"
+#include "epobvh/core/parallel.h"
 #include "objective.h"
 
 namespace epobvh {
@@ -61,9 +62,11 @@ std::vector<std::uint32_t> preorder(const Tree& t) {
   return order;
 }
 
-// Depth-first, children side by side: the layout of core/bvh.h.
-Bvh to_bvh(const Tree& t, const Bvh& input) {
+// Depth-first, children side by side: the layout of core/bvh.h. `ids` receives the tree's node
+// id of every slot.
+Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
   Bvh out;
+  ids.assign(t.box.size(), kNone);
   out.triangle_count = input.triangle_count;
   out.nodes.reserve(t.box.size());
   out.refs.reserve(input.refs.size());
@@ -72,6 +75,7 @@ Bvh to_bvh(const Tree& t, const Bvh& input) {
   while (!stack.empty()) {
     const auto [n, slot] = stack.back();
     stack.pop_back();
+    ids[slot] = n;
     BvhNode& node = out.nodes[slot];
     if (t.leaf(n)) {
       node.index = std::uint32_t(out.refs.size());
@@ -103,8 +107,9 @@ struct Position {
 
 class Reinserter {
  public:
+  // `in_box`: Area(S ∩ B_n) of the input's boxes (alpha > 0).
   Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles, const SurfaceIndex* index,
-             const ReinsertionOptions& o);
+             const std::vector<double>& in_box, const ReinsertionOptions& o);
 
   // Removes X and inserts it where p drops most; false (and the tree unchanged) when no place
   // is better than its own.
@@ -113,6 +118,7 @@ class Reinserter {
   std::vector<std::uint32_t> costliest(std::size_t k) const;
   Objective tracked() const;
   const Tree& tree() const { return t_; }
+  double in_box(std::uint32_t n) const { return in_box_[n]; }
 
  private:
   double c_n(std::uint32_t n) const { return t_.leaf(n) ? o_.cost.c_i * t_.count[n] : o_.cost.c_t; }
@@ -161,7 +167,8 @@ class Reinserter {
 };
 
 Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
-                       const SurfaceIndex* index, const ReinsertionOptions& o)
+                       const SurfaceIndex* index, const std::vector<double>& in_box,
+                       const ReinsertionOptions& o)
     : triangles_(triangles), index_(index), o_(o), t_(to_tree(bvh)) {
   const std::size_t n = t_.box.size();
   own_.assign(n, 0.0);
@@ -188,10 +195,17 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
       own_[i] = own_[t_.child[i][0]] + own_[t_.child[i][1]];
     }
   }
+  if (index_) {
+    in_box_ = in_box;
+    // Only boxes the refit shrank need a query.
+    parallel_chunks(n, 256, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i)
+        if (!(t_.box[i] == bvh.nodes[i].bounds)) in_box_[i] = index_->area_in(t_.box[i]);
+    });
+  }
   for (std::uint32_t i : order) {
     sah_sum_ += c_n(i) * area(i);
     if (!index_) continue;
-    in_box_[i] = index_->area_in(t_.box[i]);
     term_[i] = c_n(i) * (in_box_[i] - own_[i]);
     epo_sum_ += term_[i];
   }
@@ -423,8 +437,9 @@ ReinsertionResult optimize_reinsertion(
   std::unique_ptr<SurfaceIndex> index;
   if (options.alpha > 0) index = std::make_unique<SurfaceIndex>(triangles);
   ReinsertionResult r;
-  r.input = exact_objective(bvh, triangles, index.get(), options.cost, options.alpha);
-  Reinserter opt(bvh, triangles, index.get(), options);
+  const std::vector<double> in_box = index ? areas_in_boxes(bvh, *index) : std::vector<double>();
+  r.input = exact_objective(bvh, triangles, index.get(), in_box, options.cost, options.alpha);
+  Reinserter opt(bvh, triangles, index.get(), in_box, options);
   const std::size_t batch =
       std::max<std::size_t>(1, std::size_t(options.batch * double(bvh.nodes.size())));
   // A round takes a slice of the nodes ranked costliest first, the next slice once the round
@@ -449,8 +464,13 @@ ReinsertionResult optimize_reinsertion(
     p = log.objective.p;
   }
   r.tracked = opt.tracked();
-  r.bvh = to_bvh(opt.tree(), bvh);
-  r.output = exact_objective(r.bvh, triangles, index.get(), options.cost, options.alpha);
+  std::vector<std::uint32_t> ids;
+  r.bvh = to_bvh(opt.tree(), bvh, ids);
+  std::vector<double> out_in_box;
+  for (std::uint32_t id : ids)
+    if (index) out_in_box.push_back(opt.in_box(id));
+  r.output =
+      exact_objective(r.bvh, triangles, index.get(), out_in_box, options.cost, options.alpha);
   if (!(r.output.p <= r.input.p)) {
     r.bvh = bvh;
     r.output = r.input;

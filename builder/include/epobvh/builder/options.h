@@ -39,8 +39,8 @@ struct BuildOptions {
   // The reinsertion optimiser of the `+opt` builders (reinsertion.h): the predictor's alpha it
   // optimises, its rounds at most, the positions per move whose exact p it compares.
   double opt_alpha = 0.5;
-  int opt_iterations = 20;
-  int opt_candidates = 8;
+  int opt_iterations = 8;
+  int opt_candidates = 4;
   int threads = 0;         // 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // of the rays: no builder is random
 };

@@ -24,13 +24,15 @@ namespace epobvh {
 
 struct ReinsertionOptions {
   CostConstants cost;
-  double alpha = 0.5;   // 0: the SAH alone, with no EPO work at all
-  int iterations = 20;  // at most; a round that gains less than min_gain stops earlier
-  int candidates = 8;   // positions of least SAH whose exact p is compared (alpha > 0)
-  // The share of the nodes removed and reinserted per round, the costliest first.
+  double alpha = 0.5;  // 0: the SAH alone, with no EPO work at all
+  int iterations = 8;  // rounds at most
+  int candidates = 4;  // positions of least SAH whose exact p is compared (alpha > 0)
+  // A round removes and reinserts a slice of this share of the nodes, ranked by their terms of p,
+  // the costliest first. A round that gains less than min_gain of p moves on to the next slice;
+  // after the last slice the optimiser stops.
   double batch = 0.05;
-  double min_gain = 1e-4;  // relative gain of p per round
-  double time_limit = 0;   // seconds; 0: none. A limit makes the tree depend on the machine.
+  double min_gain = 1e-3;
+  double time_limit = 0;  // seconds; 0: none. A limit makes the tree depend on the machine.
 };
 
 // The objective's terms. epo is 0 when alpha is 0 (not computed).

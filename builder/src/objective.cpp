@@ -16,8 +16,6 @@ namespace {
 
 constexpr std::uint32_t kNone = UINT32_MAX;
 
-bool holds(const Boxf& box, const Triangle& t) { return box.contains(t.bounds()); }
-
 // Nodes in depth-first order, parents before children.
 std::vector<std::uint32_t> preorder(const Bvh& bvh) {
   std::vector<std::uint32_t> order, stack = {0};

@@ -9,6 +9,9 @@
 
 namespace epobvh {
 
+// Whether a triangle lies whole in a box.
+inline bool holds(const Boxf& box, const Triangle& t) { return box.contains(t.bounds()); }
+
 // Unnormalised SAH term of one node: c_t A(n), or c_i |n| A(n).
 double sah_term(const BvhNode& node, const CostConstants& cost);
 

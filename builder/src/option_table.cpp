@@ -204,7 +204,8 @@ std::vector<BuildOption> rows() {
       number("opt_alpha", &O::opt_alpha, {0, 1}, optimized,
              "EPO weight of the predictor p that reinsertion optimises (0: the SAH alone)"),
       integer("opt_iterations", &O::opt_iterations, {1, 1e6}, optimized,
-              "at most this many rounds of reinsertion, each over 5% of the nodes, the costliest first"),
+              "at most this many rounds of reinsertion, each over 5% of the nodes, the costliest "
+              "first"),
       when(scoring_epo, integer("opt_candidates", &O::opt_candidates, {1, 1024}, optimized,
                                 "positions of least SAH per move whose exact p is compared")),
       set_in(ConfigTable::none,

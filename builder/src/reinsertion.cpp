@@ -94,8 +94,6 @@ Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
   return out;
 }
 
-bool holds(const Boxf& box, const Triangle& t) { return box.contains(t.bounds()); }
-
 // A place to insert X: as the sibling of `node`, at SAH cost `sah` (c_t A(N) plus the growth of
 // the ancestors, unnormalised).
 struct Position {
@@ -118,7 +116,7 @@ class Reinserter {
   std::vector<std::uint32_t> costliest(std::size_t k) const;
   Objective tracked() const;
   const Tree& tree() const { return t_; }
-  double in_box(std::uint32_t n) const { return in_box_[n]; }
+  double area_in_box(std::uint32_t n) const { return in_box_[n]; }
 
  private:
   double c_n(std::uint32_t n) const { return t_.leaf(n) ? o_.cost.c_i * t_.count[n] : o_.cost.c_t; }
@@ -134,15 +132,13 @@ class Reinserter {
     double in_box;
   };
   void score_epo(std::uint32_t x, Position& pos, std::vector<Change>* changes = nullptr);
-  double in_box(std::uint32_t n, const Boxf& b);
+  double query(std::uint32_t n, const Boxf& b);
   void apply(const std::vector<Change>& changes);
   double p_scale_sah() const { return root_area_ > 0 ? (1 - o_.alpha) / root_area_ : 0.0; }
   double p_scale_epo() const {
     return index_ && index_->total() > 0 ? o_.alpha / index_->total() : 0.0;
   }
-  double tolerance_ = 0;
 
-  const std::vector<Triangle>& triangles_;
   const SurfaceIndex* index_;
   ReinsertionOptions o_;
   Tree t_;
@@ -150,11 +146,11 @@ class Reinserter {
   std::vector<double> in_box_;  // Area(S ∩ B_n) of the current box
   std::vector<double> term_;    // C_n (Area(S ∩ B_n) - own_[n]), unnormalised EPO term
   double sah_sum_ = 0, epo_sum_ = 0, root_area_ = 0;
+  double tolerance_ = 0;  // what a move must gain: more than rounding can
   // Of the move under way: the path G..root above X's old place, with its boxes and areas
   // before the move, and per-node marks.
   struct Saved {
     std::uint32_t node;
-    Boxf box;
     double own;
   };
   std::vector<Saved> path_;
@@ -169,7 +165,7 @@ class Reinserter {
 Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
                        const SurfaceIndex* index, const std::vector<double>& in_box,
                        const ReinsertionOptions& o)
-    : triangles_(triangles), index_(index), o_(o), t_(to_tree(bvh)) {
+    : index_(index), o_(o), t_(to_tree(bvh)) {
   const std::size_t n = t_.box.size();
   own_.assign(n, 0.0);
   in_box_.assign(n, 0.0);
@@ -210,7 +206,6 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
     epo_sum_ += term_[i];
   }
   root_area_ = area(t_.root);
-  // Moves must gain more than rounding can.
   tolerance_ = 1e-12 * std::abs(tracked().p);
 }
 
@@ -255,7 +250,7 @@ void Reinserter::detach(std::uint32_t x) {
   ++move_id_;
   path_.clear();
   for (std::uint32_t a = g; a != kNone; a = t_.parent[a]) {
-    path_.push_back({a, t_.box[a], own_[a]});
+    path_.push_back({a, own_[a]});
     saved_box_[a] = t_.box[a];
     on_path_[a] = move_id_;
   }
@@ -271,7 +266,7 @@ void Reinserter::undo(std::uint32_t x) {
   t_.child[g][t_.child[g][0] == s ? 0 : 1] = p;
   t_.parent[s] = p;
   for (const Saved& v : path_) {
-    t_.box[v.node] = v.box;
+    t_.box[v.node] = saved_box_[v.node];
     own_[v.node] = v.own;
   }
   sah_sum_ = saved_sah_;
@@ -341,7 +336,7 @@ std::vector<Position> Reinserter::search(std::uint32_t x, std::uint32_t s) const
 
 // Area(S ∩ b) for node n's box-to-be `b`: its current value when unchanged, else a query kept for
 // the rest of the move.
-double Reinserter::in_box(std::uint32_t n, const Boxf& b) {
+double Reinserter::query(std::uint32_t n, const Boxf& b) {
   if (b == (on_path_[n] == move_id_ ? saved_box_[n] : t_.box[n])) return in_box_[n];
   if (memo_stamp_[n] == move_id_ && memo_box_[n] == b) return memo_in_box_[n];
   const double a = index_->area_in(b);
@@ -362,14 +357,14 @@ void Reinserter::score_epo(std::uint32_t x, Position& pos, std::vector<Change>* 
   double delta = 0;
   std::uint32_t a = t_.parent[pos.node];
   for (; a != kNone && on_path_[a] != move_id_; a = t_.parent[a]) {
-    const double q = in_box(a, join(t_.box[a], bx));
+    const double q = query(a, join(t_.box[a], bx));
     delta += c_t * (q - own_[a] - own_[x]) - term_[a];
     if (changes) changes->push_back({a, q});
   }
   for (; a != kNone; a = t_.parent[a]) above_target_[a] = candidate_id_;
   for (const Saved& v : path_) {
     if (above_target_[v.node] == candidate_id_) continue;
-    const double q = in_box(v.node, t_.box[v.node]);
+    const double q = query(v.node, t_.box[v.node]);
     delta += c_t * (q - own_[v.node]) - term_[v.node];
     if (changes) changes->push_back({v.node, q});
   }
@@ -450,7 +445,8 @@ ReinsertionResult optimize_reinsertion(
   for (int round = 1; round <= options.iterations && !out_of_time; ++round) {
     const std::vector<std::uint32_t> ranked = opt.costliest((slice + 1) * batch);
     if (ranked.size() <= slice * batch) break;
-    ReinsertionRound log{round};
+    ReinsertionRound log;
+    log.round = round;
     for (std::size_t i = slice * batch; i < ranked.size(); ++i) {
       if (timed && (out_of_time = seconds() > options.time_limit)) break;
       log.moves += opt.move(ranked[i]);
@@ -468,7 +464,7 @@ ReinsertionResult optimize_reinsertion(
   r.bvh = to_bvh(opt.tree(), bvh, ids);
   std::vector<double> out_in_box;
   for (std::uint32_t id : ids)
-    if (index) out_in_box.push_back(opt.in_box(id));
+    if (index) out_in_box.push_back(opt.area_in_box(id));
   r.output =
       exact_objective(r.bvh, triangles, index.get(), out_in_box, options.cost, options.alpha);
   if (!(r.output.p <= r.input.p)) {

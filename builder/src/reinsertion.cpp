@@ -294,10 +294,10 @@ double Reinserter::position_sah(std::uint32_t x, std::uint32_t target) const {
   return cost;
 }
 
-// Branch and bound on the induced cost (Bittner et al. 2013): the k cheapest positions other
-// than S, X's own, cheapest first.
+// Branch and bound on the induced cost (Bittner et al. 2013): the cheapest positions other than
+// S, X's own, cheapest first; `candidates` of them when EPO is to choose, else one.
 std::vector<Position> Reinserter::search(std::uint32_t x, std::uint32_t s) const {
-  const std::size_t k = std::size_t(std::max(1, o_.candidates));
+  const std::size_t k = index_ ? std::size_t(std::max(1, o_.candidates)) : 1;
   const Boxf& bx = t_.box[x];
   const double c_t = o_.cost.c_t, floor = c_t * bx.area();
   std::vector<Position> best;  // sorted by sah

@@ -131,17 +131,20 @@ BuildOption set_in(ConfigTable table, BuildOption r) {
 }
 
 bool spatial(std::string_view builder, const BuildOptions& o) {
-  return builder == "sbvh" || o.spatial_splits;
+  return split_builder_name(builder).base == "sbvh" || o.spatial_splits;
 }
 // `lookahead` reads the `epo` builder's options with lookahead_cost epo only.
 bool epo_cost(std::string_view builder, const BuildOptions& o) {
-  return builder != "lookahead" || o.lookahead_epo;
+  return split_builder_name(builder).base != "lookahead" || o.lookahead_epo;
 }
 bool presplitting(std::string_view builder, const BuildOptions& o) {
   return epo_cost(builder, o) && o.presplit_budget > 0;
 }
+bool scoring_epo(std::string_view, const BuildOptions& o) { return o.opt_alpha > 0; }
 
 const Builders all = {"all"};
+// Every builder with the +opt suffix.
+const Builders optimized = {kOptSuffix};
 const Builders epo = {"epo", "lookahead"};
 const Builders lookahead = {"lookahead"};
 const Builders spatial_users = {"sbvh", "epo", "lookahead"};
@@ -224,6 +227,13 @@ std::vector<BuildOption> rows() {
              lookahead,
              "how the temporary subtrees' deepest nodes are priced: subtree (an estimate of "
              "the subtree each will become) or leaf"),
+      number("opt_alpha", &O::opt_alpha, {0, 1}, optimized,
+             "EPO weight of the predictor p that reinsertion optimises (0: the SAH alone)"),
+      integer("opt_iterations", &O::opt_iterations, {1, 1e6}, optimized,
+              "at most this many rounds of reinsertion, each over 5% of the nodes, the costliest "
+              "first"),
+      when(scoring_epo, integer("opt_candidates", &O::opt_candidates, {1, 1024}, optimized,
+                                "positions of least SAH per move whose exact p is compared")),
       set_in(ConfigTable::none,
              integer("threads", &O::threads, {0, 65536, false, "all cores"}, {},
                      "worker threads; every tree and result is the same for every value")),
@@ -279,11 +289,14 @@ std::string BuildOption::flag() const {
 }
 
 bool BuildOption::used_by(std::string_view builder) const {
-  return std::any_of(builders.begin(), builders.end(),
-                     [&](std::string_view b) { return b == "all" || b == builder; });
+  const BuilderName name = split_builder_name(builder);
+  return std::any_of(builders.begin(), builders.end(), [&](std::string_view b) {
+    return b == "all" || b == name.base || (b == kOptSuffix && name.optimized);
+  });
 }
 
 std::string BuildOption::builders_text() const {
+  if (builders == optimized) return fmt::format("any with {}", kOptSuffix);
   std::vector<std::string> users, others;
   for (const BuilderInfo& b : epobvh::builders())
     (used_by(b.name) ? users : others).push_back(b.name);
@@ -436,9 +449,11 @@ namespace {
 // What makes a `matters` predicate true, for the message about an option that has no effect.
 std::string_view condition(const BuildOption& row, std::string_view builder,
                            const BuildOptions& o) {
-  if (!epo_cost(builder, o)) return "--lookahead-cost epo";
+  if ((row.matters == epo_cost || row.matters == presplitting) && !epo_cost(builder, o))
+    return "--lookahead-cost epo";
   if (row.matters == spatial) return "spatial splits (--spatial-splits, or the sbvh builder)";
   if (row.matters == presplitting) return "a pre-split budget (--presplit-budget > 0)";
+  if (row.matters == scoring_epo) return "EPO in the optimised objective (--opt-alpha > 0)";
   return "other options";
 }
 
@@ -459,8 +474,8 @@ std::vector<std::string> option_conflicts(std::string_view builder, const BuildO
   // Pre-split pieces count against the cap before any spatial split is tried (docs/builder.md),
   // so a cap at or below 1 + budget leaves the spatial splits no reference to add.
   std::vector<std::string> v;
-  if (builder == "epo" && o.spatial_splits && o.presplit_budget > 0 && o.max_refs > 0 &&
-      o.max_refs <= 1 + o.presplit_budget)
+  if (split_builder_name(builder).base == "epo" && o.spatial_splits && o.presplit_budget > 0 &&
+      o.max_refs > 0 && o.max_refs <= 1 + o.presplit_budget)
     v.push_back(fmt::format(
         "--max-refs {} leaves no room for spatial splits: the --presplit-budget {} pieces "
         "already make up to {} references per triangle (raise --max-refs above {}, or 0 for no "

@@ -36,8 +36,8 @@ TEST(CliOptions, BuildHelpListsEveryFlagWithItsDefault) {
 TEST(CliOptions, EveryFlagSetsItsOption) {
   TempDir dir;
   const std::string json = dir.file("m.json");
-  // lookahead with --lookahead-cost epo (other_value's choice) reads every option.
-  std::vector<std::string> args = {"metrics", kRoom, "--builder", "lookahead", "--json", json};
+  // lookahead+opt with --lookahead-cost epo (other_value's choice) reads every option.
+  std::vector<std::string> args = {"metrics", kRoom, "--builder", "lookahead+opt", "--json", json};
   BuildOptions want;
   for (const BuildOption& row : build_options()) {
     const std::string v = other_value(row);

@@ -216,9 +216,9 @@ TEST(ExperimentConfig, RaySeedsAreExactIntegers) {
 }
 
 TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
-  // lookahead with lookahead_cost epo reads every option of the grid.
-  std::string text = scene + rays + "[[builder]]\nname = \"lookahead\"\n";
-  std::string label = "lookahead";
+  // lookahead+opt with lookahead_cost epo reads every option of the grid.
+  std::string text = scene + rays + "[[builder]]\nname = \"lookahead+opt\"\n";
+  std::string label = "lookahead+opt";
   for (const std::string& key : grid_parameters()) {
     const BuildOption& row = *find_build_option(key);
     const std::string v = test::other_value(row);

@@ -31,18 +31,25 @@ void load_file(const SourceFile& src, detail::TriangleCollector& out) {
 
 }  // namespace
 
+Scene make_scene(const std::string& name, const std::vector<Triangle>& triangles,
+                 const LoadOptions& options) {
+  Scene scene;
+  scene.name = name;
+  detail::TriangleCollector out(options, scene);
+  out.reserve(triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    out.add(triangles[i], [&] { return fmt::format("triangle {}", i); });
+  out.finish(name);
+  return scene;
+}
+
 Scene load_scene(const std::string& spec, const LoadOptions& options) {
+  if (spec.starts_with("builtin:"))
+    return make_scene(spec, make_builtin(parse_builtin_spec(spec)), options);
   Scene scene;
   scene.name = spec;
   detail::TriangleCollector out(options, scene);
-  if (spec.starts_with("builtin:")) {
-    const std::vector<Triangle> generated = make_builtin(parse_builtin_spec(spec));
-    out.reserve(generated.size());
-    for (std::size_t i = 0; i < generated.size(); ++i)
-      out.add(generated[i], [&] { return fmt::format("triangle {}", i); });
-  } else {
-    load_file(detail::read_source(spec), out);
-  }
+  load_file(detail::read_source(spec), out);
   out.finish(spec);
   return scene;
 }

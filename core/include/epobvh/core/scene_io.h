@@ -25,6 +25,12 @@ struct LoadOptions {
 // Scene::report.warnings, each naming the file and the first offending line, face or byte.
 Scene load_scene(const std::string& spec, const LoadOptions& options = {});
 
+// A scene of triangles held in memory, checked and reported as a loaded file's are (a corner
+// outside the coordinate range is an error, degenerate triangles dropped or kept and counted,
+// "triangle I" naming the first of each kind). Throws InputError naming `name`.
+Scene make_scene(const std::string& name, const std::vector<Triangle>& triangles,
+                 const LoadOptions& options = {});
+
 // Writes the triangles, for other tools to read, by the path's extension: .ply (binary little
 // endian, three vertices per triangle, the floats exactly) or .obj (text, every float in 9
 // significant digits, which read back to the same float). load_scene reads either back to the

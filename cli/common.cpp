@@ -266,15 +266,6 @@ Scene load(const std::string& spec, const LoadOptions& o) {
   return s;
 }
 
-std::string describe(const std::string& builder, const BuildOptions& options) {
-  const BuildOptions o = resolved(options);
-  std::string s = builder;
-  for (const BuildOption& row : build_options())
-    if (row.used_by(builder) && (!row.matters || row.matters(builder, o)))
-      s += fmt::format(" {}={}", row.key, row.text(o));
-  return s;
-}
-
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,
               const BuildOptions& o) {
   if (builder.empty() == bvh_path.empty())

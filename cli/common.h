@@ -113,11 +113,8 @@ struct Tree {
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,
               const BuildOptions& o);
 
-// "sah max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1": the builder and the options that shape its
-// tree, in the table's order (docs/cli.md).
-std::string describe(const std::string& builder, const BuildOptions& o);
-// describe()'s inverse: the builder and the options (the others at their defaults); nullopt
-// for text that is not such a description.
+// The inverse of describe() (option_table.h): the builder and the options (the others at their
+// defaults); nullopt for text that is not such a description.
 std::optional<std::pair<std::string, BuildOptions>> parse_description(const std::string& text);
 
 // A progress line on stderr: "epobvh: <what> ..." then "done in 1.23 s" when it finishes.

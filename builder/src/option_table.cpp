@@ -424,6 +424,15 @@ void set_assignment(BuildOptions& o, std::string_view assignment) {
   row->set_text(o, assignment.substr(eq + 1));
 }
 
+std::string describe(std::string_view builder, const BuildOptions& options) {
+  const BuildOptions o = resolved(options);
+  std::string s(builder);
+  for (const BuildOption& row : build_options())
+    if (row.used_by(builder) && (!row.matters || row.matters(builder, o)))
+      s += fmt::format(" {}={}", row.key, row.text(o));
+  return s;
+}
+
 std::string build_option_keys() {
   std::string s;
   for (const BuildOption& row : build_options())

@@ -100,6 +100,11 @@ std::string build_option_keys();
 // InputError for an unknown key, a missing value or a value of the wrong kind.
 void set_assignment(BuildOptions& o, std::string_view assignment);
 
+// "sah max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1": the builder and the options that shape its
+// tree (resolved), in the table's order: the tree descriptions of the CLI, the .bvh files and the
+// Python module (docs/cli.md).
+std::string describe(std::string_view builder, const BuildOptions& options);
+
 std::string to_string(const OptionValue& v);
 // As a double: what check() compares with the range (a string is NaN).
 double to_number(const OptionValue& v);

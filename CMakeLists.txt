@@ -13,6 +13,18 @@ endif()
 option(EPOBVH_BUILD_TESTS "Build the test suite" ON)
 option(EPOBVH_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(EPOBVH_FUZZ "Build the libFuzzer targets of fuzz/ (clang; the fuzz preset)" OFF)
+# The Python module is for /usr/bin/python3, the interpreter Debian's numpy and pytest belong to
+# (another python3 may come first on PATH). It is off by default under the sanitizers (the debug
+# and fuzz presets): an extension built with ASan imports only with libasan preloaded into the
+# interpreter.
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter of the Python module")
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+set(python_default OFF)
+if(pybind11_FOUND AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(python_default ON)
+endif()
+option(EPOBVH_PYTHON "Build the Python module epobvh (python/, docs/python.md)" ${python_default})
 set(EPOBVH_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH
     "Real scenes for benchmarks and the tests that skip without them")
 
@@ -26,6 +38,10 @@ add_subdirectory(metrics)
 add_subdirectory(fit)
 add_subdirectory(experiments)
 add_subdirectory(cli)
+if(EPOBVH_PYTHON)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
 
 # The umbrella target a renderer links: everything but the CLI.
 add_library(epobvh INTERFACE)

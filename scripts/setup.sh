@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
   libassimp-dev libstb-dev zlib1g-dev
-  python3 python3-matplotlib python3-pandas python3-numpy
+  python3 python3-dev python3-matplotlib python3-pandas python3-numpy pybind11-dev python3-pytest
 )
 
 missing=()

@@ -1,0 +1,159 @@
+# Type stubs of the compiled module epobvh._epobvh (python/src), for editors and type checkers.
+from typing import Any, overload
+
+import numpy as np
+import numpy.typing as npt
+
+class Scene:
+    """Triangles (float32), with what loading them found."""
+
+    def __init__(
+        self,
+        vertices: npt.ArrayLike,
+        indices: npt.ArrayLike | None = None,
+        *,
+        keep_degenerate: bool = False,
+        name: str = "<array>",
+    ) -> None:
+        """From vertices (n, 3) and indices (m, 3), or from a triangle array (m, 3, 3)."""
+    @property
+    def name(self) -> str: ...
+    def __len__(self) -> int: ...
+    @property
+    def triangles(self) -> npt.NDArray[np.float32]:
+        """A read-only (m, 3, 3) view."""
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def dropped(self) -> int: ...
+    @property
+    def surface_area(self) -> float: ...
+    @property
+    def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]: ...
+    @property
+    def fingerprint(self) -> int: ...
+    def save(self, path: str) -> None:
+        """Writes .ply or .obj, which load_scene reads back to the same triangles."""
+
+def load_scene(spec: str, *, keep_degenerate: bool = False) -> Scene: ...
+def builtin_scene_kinds() -> list[str]: ...
+
+class Tree:
+    """A binary BVH: nodes in depth-first order, the root first."""
+
+    @property
+    def builder(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def scene_fingerprint(self) -> int: ...
+    @property
+    def triangle_count(self) -> int: ...
+    def __len__(self) -> int: ...
+    @property
+    def nodes(self) -> np.ndarray:
+        """Read-only view, dtype lo (3 f4), hi (3 f4), index u4, count u4 (count 0: inner)."""
+    @property
+    def refs(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def topology_hash(self) -> int: ...
+    def validate(self, scene: Scene) -> list[str]: ...
+    def save(self, path: str) -> None: ...
+
+def build(
+    scene: Scene,
+    builder: str,
+    *,
+    max_leaf: int = ...,
+    min_leaf: int = ...,
+    bins: int = ...,
+    ct: float = ...,
+    ci: float = ...,
+    alpha: float = ...,
+    spatial_splits: bool = ...,
+    spatial_price: float = ...,
+    spatial_overlap: float = ...,
+    max_refs: float = ...,
+    no_unsplit: bool = ...,
+    presplit_budget: float = ...,
+    presplit_priority: str = ...,
+    epo_weight: str = ...,
+    epo_min_refs: int = ...,
+    lookahead_depth: int = ...,
+    lookahead_candidates: int = ...,
+    lookahead_cost: str = ...,
+    lookahead_frontier: str = ...,
+    threads: int = ...,
+    seed: int = ...,
+) -> Tree:
+    """Builds a tree; every key of build_options() is a keyword (ValueError as the CLI's)."""
+
+def load_bvh(path: str, scene: Scene | None = None) -> Tree: ...
+def builders() -> list[tuple[str, str]]: ...
+def build_options() -> list[dict[str, str]]: ...
+def sah(tree: Tree, *, ct: float = 1.2, ci: float = 1.0) -> float: ...
+def tree_stats(tree: Tree, *, ct: float = 1.2, ci: float = 1.0) -> dict[str, Any]: ...
+
+class EpoResult:
+    """Exact EPO and its terms; the per-node arrays are by node index."""
+
+    @property
+    def epo(self) -> float: ...
+    @property
+    def inner(self) -> float: ...
+    @property
+    def leaves(self) -> float: ...
+    @property
+    def surface_area(self) -> float: ...
+    @property
+    def by_depth(self) -> npt.NDArray[np.float64]:
+        """(depths, 2): the inner and leaf terms at each depth."""
+    @property
+    def node_area(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def node_cost(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def contribution(self) -> npt.NDArray[np.float64]: ...
+    def __float__(self) -> float: ...
+
+def epo(scene: Scene, tree: Tree, *, ct: float = 1.2, ci: float = 1.0, threads: int = 0) -> EpoResult: ...
+
+class TraceResult:
+    """Per-ray counts and hits of one traced ray set."""
+
+    @property
+    def kind(self) -> str: ...
+    def __len__(self) -> int: ...
+    @property
+    def inner(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def leaves(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def tris(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def t(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def triangle(self) -> npt.NDArray[np.uint32]:
+        """The hit triangle, 2**32 - 1 for a miss."""
+    @property
+    def hit(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def cost(self) -> npt.NDArray[np.float32]:
+        """ct * inner + ci * tris."""
+    @property
+    def seconds(self) -> float: ...
+
+@overload
+def trace(
+    scene: Scene, tree: Tree, rays: str, *, seed: int = 1, ct: float = 1.2, ci: float = 1.0,
+    threads: int = 0,
+) -> list[TraceResult]: ...
+@overload
+def trace(
+    scene: Scene, tree: Tree, rays: npt.ArrayLike | None = None, *,
+    org: npt.ArrayLike | None = None, dir: npt.ArrayLike | None = None,
+    tmin: float = 0.0, tmax: float = ..., any_hit: bool = False,
+    ct: float = 1.2, ci: float = 1.0, threads: int = 0,
+) -> TraceResult: ...
+def generate_rays(scene: Scene, spec: str, *, seed: int = 1) -> list[tuple[str, npt.NDArray[np.float32]]]: ...
+def load_rays(path: str) -> list[tuple[str, npt.NDArray[np.float32]]]: ...

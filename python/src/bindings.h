@@ -1,0 +1,38 @@
+#pragma once
+// What the files of the module share: the classes it exposes and the conversions between numpy
+// arrays, keyword arguments and the library's types.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+#include "epobvh/builder/options.h"
+#include "epobvh/core/bvh.h"
+#include "epobvh/core/scene.h"
+
+namespace epobvh::python {
+
+namespace py = pybind11;
+
+// A tree and what made it; `description` is the CLI's (describe(), option_table.h).
+struct Tree {
+  Bvh bvh;
+  std::string builder;
+  std::string description;
+  std::uint64_t scene_fingerprint = 0;
+};
+
+// A read-only numpy view of the items of `dtype` at `data`, keeping `owner` alive.
+py::array view(py::dtype dtype, std::vector<py::ssize_t> shape, const void* data, py::handle owner);
+
+// Build options from keyword arguments: each key a row of the option table, each value set as
+// the CLI sets its flag's (BuildOption::set), then check()ed. Throws InputError with the CLI's
+// messages; `builder` non-empty: also for an option that would not change its tree.
+BuildOptions build_options_from(const py::kwargs& kwargs, const std::string& builder);
+
+void bind_scene(py::module_& m);
+void bind_tree(py::module_& m);
+void bind_metrics(py::module_& m);
+
+}  // namespace epobvh::python

@@ -1,0 +1,161 @@
+// Trees: built by name with the option table's keywords, viewed as numpy arrays, saved and read
+// as .bvh files.
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "epobvh/builder/build.h"
+#include "epobvh/builder/option_table.h"
+#include "epobvh/core/bvh_io.h"
+#include "epobvh/core/error.h"
+#include "epobvh/core/validate.h"
+
+namespace epobvh::python {
+
+py::array view(py::dtype dtype, std::vector<py::ssize_t> shape, const void* data,
+               py::handle owner) {
+  py::array a(dtype, shape, data, owner);
+  a.attr("flags").attr("writeable") = false;
+  return a;
+}
+
+namespace {
+
+// Python's bool before int: bool is an int subclass, and spatial_splits=1 is not a flag's value.
+// Integers (numpy's too) too large for int64 are uint64, as a seed may be.
+OptionValue option_value(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
+  if (PyIndex_Check(v.ptr())) {
+    const py::int_ i(py::reinterpret_borrow<py::object>(v));
+    if (i < py::int_(0) || i <= py::int_(INT64_MAX)) return i.cast<std::int64_t>();
+    return i.cast<std::uint64_t>();
+  }
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  return std::string(py::str(v));
+}
+
+// BvhNode's layout (bvh.h): 32 bytes, the box corners then the index and the count.
+py::dtype node_dtype() {
+  py::list fields;
+  fields.append(py::make_tuple("lo", "<f4", py::make_tuple(3)));
+  fields.append(py::make_tuple("hi", "<f4", py::make_tuple(3)));
+  fields.append(py::make_tuple("index", "<u4"));
+  fields.append(py::make_tuple("count", "<u4"));
+  return py::dtype::from_args(fields);
+}
+
+Tree build_tree(const Scene& scene, const std::string& builder, const py::kwargs& kwargs) {
+  const BuildOptions o = build_options_from(kwargs, builder);
+  // What the CLI prints as a warning: options that cancel each other's effect.
+  for (const std::string& w : option_conflicts(builder, o))
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) < 0) throw py::error_already_set();
+  Tree t;
+  {
+    py::gil_scoped_release release;
+    t.bvh = build(scene.triangles, builder, o);
+  }
+  t.builder = builder;
+  t.description = describe(builder, o);
+  t.scene_fingerprint = fingerprint(scene.triangles);
+  return t;
+}
+
+// A saved tree, checked as `metrics --bvh` checks it when a scene is given.
+Tree load_tree(const std::string& path, const Scene* scene) {
+  BvhFile f = read_bvh(path);
+  if (scene && f.scene_fingerprint != fingerprint(scene->triangles))
+    throw InputError(
+        fmt::format("{}: the tree was built for another scene (or other load options) "
+                    "than {} ({} triangles now, {} in the tree)",
+                    path, scene->name, scene->triangles.size(), f.bvh.triangle_count));
+  if (scene) {
+    const auto errors = validate(f.bvh, scene->triangles);
+    if (!errors.empty())
+      throw InputError(fmt::format("{}: invalid tree: {}", path, fmt::join(errors, "; ")));
+  }
+  Tree t{std::move(f.bvh), "", f.builder, f.scene_fingerprint};
+  t.builder = t.description.substr(0, t.description.find(' '));
+  return t;
+}
+
+py::list option_rows() {
+  py::list rows;
+  const BuildOptions defaults;
+  for (const BuildOption& row : build_options())
+    rows.append(py::dict(py::arg("key") = row.key, py::arg("flag") = row.flag(),
+                         py::arg("default") = row.text(defaults),
+                         py::arg("requirement") = row.requirement(),
+                         py::arg("builders") = row.builders_text(), py::arg("help") = row.help));
+  return rows;
+}
+
+}  // namespace
+
+BuildOptions build_options_from(const py::kwargs& kwargs, const std::string& builder) {
+  BuildOptions o;
+  std::vector<const BuildOption*> given;
+  for (const auto& [key, value] : kwargs) {
+    const std::string k = key.cast<std::string>();
+    const BuildOption* row = find_build_option(k);
+    if (!row)
+      throw InputError(
+          fmt::format("unknown option '{}'; valid options: {}", k, build_option_keys()));
+    row->set(o, option_value(value));
+    given.push_back(row);
+  }
+  check(o);
+  for (const BuildOption* row : given)
+    if (const std::string why = builder.empty() ? "" : unused_reason(*row, builder, o);
+        !why.empty())
+      throw row->error(row->text(o), why);
+  return o;
+}
+
+void bind_tree(py::module_& m) {
+  py::class_<Tree>(m, "Tree", "A binary BVH: nodes in depth-first order, the root first")
+      .def_readonly("builder", &Tree::builder)
+      .def_readonly("description", &Tree::description)
+      .def_readonly("scene_fingerprint", &Tree::scene_fingerprint)
+      .def_property_readonly("triangle_count", [](const Tree& t) { return t.bvh.triangle_count; })
+      .def("__len__", [](const Tree& t) { return t.bvh.nodes.size(); })
+      .def_property_readonly("nodes",
+                             [](py::object self) {
+                               const Bvh& b = self.cast<const Tree&>().bvh;
+                               return view(node_dtype(), {py::ssize_t(b.nodes.size())},
+                                           b.nodes.data(), self);
+                             })
+      .def_property_readonly("refs",
+                             [](py::object self) {
+                               const Bvh& b = self.cast<const Tree&>().bvh;
+                               return view(py::dtype::of<std::uint32_t>(),
+                                           {py::ssize_t(b.refs.size())}, b.refs.data(), self);
+                             })
+      .def_property_readonly("topology_hash", [](const Tree& t) { return topology_hash(t.bvh); })
+      .def(
+          "validate", [](const Tree& t, const Scene& s) { return validate(t.bvh, s.triangles); },
+          py::arg("scene"))
+      .def(
+          "save",
+          [](const Tree& t, const std::string& path) {
+            write_bvh(path, {t.bvh, t.scene_fingerprint, t.description});
+          },
+          py::arg("path"), py::call_guard<py::gil_scoped_release>())
+      .def("__eq__", [](const Tree& a, const Tree& b) { return a.bvh == b.bvh; })
+      .def("__repr__", [](const Tree& t) {
+        return fmt::format("<epobvh.Tree '{}' with {} nodes>", t.description, t.bvh.nodes.size());
+      });
+
+  m.def("build", &build_tree, py::arg("scene"), py::arg("builder"),
+        "Builds a tree; every build option (option_table.h) is a keyword");
+  m.def("load_bvh", &load_tree, py::arg("path"), py::arg("scene") = nullptr,
+        "Reads a .bvh file; with a scene, checks that the tree is its and valid");
+  m.def("builders", [] {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const BuilderInfo& b : builders()) v.emplace_back(b.name, b.description);
+    return v;
+  });
+  m.def("build_options", &option_rows, "The option table: key, flag, default, requirement, ...");
+}
+
+}  // namespace epobvh::python

@@ -1,7 +1,8 @@
 # The Python module `epobvh`: the package python/epobvh/ with the compiled _epobvh beside it, in
 # the build tree's python/ (PYTHONPATH=build/release/python) and installed under the prefix
 # (docs/python.md).
-pybind11_add_module(epobvh_python MODULE src/module.cpp src/scene.cpp src/tree.cpp src/metrics.cpp)
+pybind11_add_module(epobvh_python MODULE src/module.cpp src/scene.cpp src/tree.cpp src/metrics.cpp
+                    src/fit.cpp)
 set_target_properties(epobvh_python PROPERTIES OUTPUT_NAME _epobvh
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/epobvh)
 target_link_libraries(epobvh_python PRIVATE epobvh::epobvh fmt::fmt)

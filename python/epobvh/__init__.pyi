@@ -157,3 +157,56 @@ def trace(
 ) -> TraceResult: ...
 def generate_rays(scene: Scene, spec: str, *, seed: int = 1) -> list[tuple[str, npt.NDArray[np.float32]]]: ...
 def load_rays(path: str) -> list[tuple[str, npt.NDArray[np.float32]]]: ...
+
+class Correlation:
+    @property
+    def pearson(self) -> float: ...
+    @property
+    def spearman(self) -> float: ...
+
+class ModelFit:
+    """One model: m = k p, or m = c0 + k p, with p = (1 - alpha) SAH + alpha EPO (docs/fit.md)."""
+
+    intercept: bool
+    parameters: int
+    alpha: float
+    k: float
+    c0: float
+    alpha_se: float
+    k_se: float
+    c0_se: float
+    alpha_at_bound: bool
+    k_at_bound: bool
+    ssr: float
+    sigma: float
+    r2: float
+    adjusted_r2: float
+    aicc: float
+    bic: float
+    predictor: Correlation
+    loo_rmse: float
+    loo_mean_relative_error: float
+
+class FitResult:
+    rows: int
+    sah: Correlation
+    epo: Correlation
+    proportional: ModelFit
+    @property
+    def intercept(self) -> ModelFit | None: ...
+    delta_aicc: float
+    intercept_preferred: bool
+    preference: str
+
+def fit(
+    sah: npt.ArrayLike,
+    epo: npt.ArrayLike,
+    m: npt.ArrayLike,
+    weight: npt.ArrayLike | None = None,
+    *,
+    loss: str = "none",
+    loss_scale: float = 0.0,
+    intercept: bool = True,
+    leave_one_out: bool = True,
+) -> FitResult:
+    """Fits alpha to columns of SAH, EPO and measured cost per ray (a DataFrame's columns too)."""

@@ -34,5 +34,6 @@ BuildOptions build_options_from(const py::kwargs& kwargs, const std::string& bui
 void bind_scene(py::module_& m);
 void bind_tree(py::module_& m);
 void bind_metrics(py::module_& m);
+void bind_fit(py::module_& m);
 
 }  // namespace epobvh::python

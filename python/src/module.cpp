@@ -20,4 +20,5 @@ PYBIND11_MODULE(_epobvh, m) {
   epobvh::python::bind_scene(m);
   epobvh::python::bind_tree(m);
   epobvh::python::bind_metrics(m);
+  epobvh::python::bind_fit(m);
 }

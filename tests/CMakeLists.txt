@@ -53,3 +53,17 @@ add_test(NAME consumer_package
           "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_package PROPERTIES LABELS package TIMEOUT 600)
+
+# The Python module's pytest suite, one test per file, with the interpreter the module was built
+# for and the module of this build tree.
+if(EPOBVH_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${name} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EPOBVH_CLI=$<TARGET_FILE:epobvh_cli>;EPOBVH_SOURCE_DIR=${PROJECT_SOURCE_DIR};EPOBVH_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+endif()

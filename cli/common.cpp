@@ -15,7 +15,6 @@
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/error.h"
-#include "epobvh/core/validate.h"
 
 namespace epobvh::cli {
 
@@ -283,14 +282,7 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
     return t;
   }
   BvhFile f = staged("reading " + bvh_path, [&] { return read_bvh(bvh_path); });
-  if (f.scene_fingerprint != fingerprint(scene.triangles))
-    throw InputError(
-        fmt::format("{}: the tree was built for another scene (or other load options) than {} ({} "
-                    "triangles now, {} in the tree)",
-                    bvh_path, scene.name, scene.triangles.size(), f.bvh.triangle_count));
-  const auto errors = validate(f.bvh, scene.triangles);
-  if (!errors.empty())
-    throw InputError(fmt::format("{}: invalid tree: {}", bvh_path, fmt::join(errors, "; ")));
+  check_bvh_for(f, bvh_path, scene);
   t.bvh = std::move(f.bvh);
   t.description = f.builder;
   if (auto d = parse_description(f.builder)) {

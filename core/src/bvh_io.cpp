@@ -1,6 +1,7 @@
 #include "epobvh/core/bvh_io.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <bit>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include "epobvh/core/binary_reader.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/hash.h"
+#include "epobvh/core/validate.h"
 #include "epobvh/core/walk.h"
 
 namespace epobvh {
@@ -113,6 +115,17 @@ BvhFile read_bvh(const std::string& path) {
       r.fail(sum_at - 4ull * (refs - k), fmt::format("reference {} names triangle {} of {}", k,
                                                      f.bvh.refs[k], f.bvh.triangle_count));
   return f;
+}
+
+void check_bvh_for(const BvhFile& file, const std::string& path, const Scene& scene) {
+  if (file.scene_fingerprint != fingerprint(scene.triangles))
+    throw InputError(
+        fmt::format("{}: the tree was built for another scene (or other load options) than {} ({} "
+                    "triangles now, {} in the tree)",
+                    path, scene.name, scene.triangles.size(), file.bvh.triangle_count));
+  const auto errors = validate(file.bvh, scene.triangles);
+  if (!errors.empty())
+    throw InputError(fmt::format("{}: invalid tree: {}", path, fmt::join(errors, "; ")));
 }
 
 }  // namespace epobvh

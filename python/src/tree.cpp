@@ -61,19 +61,10 @@ Tree build_tree(const Scene& scene, const std::string& builder, const py::kwargs
   return t;
 }
 
-// A saved tree, checked as `metrics --bvh` checks it when a scene is given.
+// A saved tree, checked as `metrics --bvh` checks it (check_bvh_for) when a scene is given.
 Tree load_tree(const std::string& path, const Scene* scene) {
   BvhFile f = read_bvh(path);
-  if (scene && f.scene_fingerprint != fingerprint(scene->triangles))
-    throw InputError(
-        fmt::format("{}: the tree was built for another scene (or other load options) "
-                    "than {} ({} triangles now, {} in the tree)",
-                    path, scene->name, scene->triangles.size(), f.bvh.triangle_count));
-  if (scene) {
-    const auto errors = validate(f.bvh, scene->triangles);
-    if (!errors.empty())
-      throw InputError(fmt::format("{}: invalid tree: {}", path, fmt::join(errors, "; ")));
-  }
+  if (scene) check_bvh_for(f, path, *scene);
   Tree t{std::move(f.bvh), "", f.builder, f.scene_fingerprint};
   t.builder = t.description.substr(0, t.description.find(' '));
   return t;

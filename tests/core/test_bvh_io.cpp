@@ -254,5 +254,28 @@ TEST(BvhIo, MissingAndUnwritableFiles) {
   }
 }
 
+TEST(BvhIo, CheckForSceneRefusesAnotherSceneAndAnInvalidTree) {
+  const Scene scene{"hand", hand_scene(), {}};
+  EXPECT_NO_THROW(check_bvh_for(hand_file(), "t.bvh", scene));
+  Scene other = scene;
+  other.triangles.pop_back();
+  try {
+    check_bvh_for(hand_file(), "t.bvh", other);
+    ADD_FAILURE() << "another scene accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.bvh: the tree was built for another scene"),
+              std::string::npos)
+        << e.what();
+  }
+  BvhFile broken = hand_file();
+  broken.bvh.nodes[0].bounds.hi.x -= 1;
+  try {
+    check_bvh_for(broken, "t.bvh", scene);
+    ADD_FAILURE() << "an invalid tree accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.bvh: invalid tree: "), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace epobvh

@@ -18,6 +18,18 @@ namespace epobvh::python {
 
 namespace {
 
+using Rows = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// A tree measured on another scene than its own would give numbers that mean nothing, and the
+// library can tell only where the triangle count differs.
+void check_same_scene(const Scene& scene, const Tree& tree) {
+  if (tree.scene_fingerprint != fingerprint(scene.triangles))
+    throw InputError(
+        fmt::format("the tree was built for another scene than {} ({} triangles now, "
+                    "{} in the tree)",
+                    scene.name, scene.triangles.size(), tree.bvh.triangle_count));
+}
+
 template <typename T>
 py::array_t<T> copy(const std::vector<T>& v) {
   return py::array_t<T>(py::ssize_t(v.size()), v.data());
@@ -30,6 +42,7 @@ struct Epo {
 };
 
 Epo run_epo(const Scene& scene, const Tree& tree, double ct, double ci, int threads) {
+  check_same_scene(scene, tree);
   py::gil_scoped_release release;
   ThreadLimit limit(threads);
   Epo e{epo(tree.bvh, scene.triangles, {{ct, ci}, 0, 0}), {}, {}};
@@ -66,7 +79,6 @@ py::array_t<std::uint32_t> count_column(const Traced& t, std::uint32_t RayCounts
 
 // Ray rows of 8 float32 (org, tmin, dir, tmax: the Ray layout), or org and dir arrays of (n, 3).
 RaySet user_rays(const py::array& rows, bool any) {
-  using Rows = py::array_t<float, py::array::c_style | py::array::forcecast>;
   if (rows.ndim() != 2 || rows.shape(1) != 8)
     throw InputError("rays: expected an array of shape (n, 8): org, tmin, dir, tmax per ray");
   const Rows a = Rows::ensure(rows);
@@ -79,7 +91,6 @@ RaySet user_rays(const py::array& rows, bool any) {
 }
 
 RaySet org_dir_rays(const py::array& org, const py::array& dir, float tmin, float tmax, bool any) {
-  using Rows = py::array_t<float, py::array::c_style | py::array::forcecast>;
   const Rows o = Rows::ensure(org), d = Rows::ensure(dir);
   if (o.ndim() != 2 || o.shape(1) != 3 || d.ndim() != 2 || d.shape(1) != 3 ||
       o.shape(0) != d.shape(0))
@@ -101,6 +112,7 @@ py::array set_rows(const RaySet& set) {
 
 std::vector<Traced> trace_sets(const Scene& scene, const Tree& tree,
                                const std::vector<RaySet>& sets, double ct, double ci, int threads) {
+  check_same_scene(scene, tree);
   py::gil_scoped_release release;
   ThreadLimit limit(threads);
   const Traverser traverser(tree.bvh, scene.triangles);

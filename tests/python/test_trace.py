@@ -69,3 +69,12 @@ def test_bad_rays_raise_value_error(scene, rays, message):
     tree = epobvh.build(scene, "sah")
     with pytest.raises(ValueError, match=message):
         epobvh.trace(scene, tree, rays)
+
+
+def test_a_tree_measures_only_its_own_scene(scene):
+    tree = epobvh.build(scene, "sah")
+    moved = epobvh.Scene(scene.triangles + np.float32(1))
+    with pytest.raises(ValueError, match="the tree was built for another scene than <array>"):
+        epobvh.trace(moved, tree, "diffuse:10")
+    with pytest.raises(ValueError, match="the tree was built for another scene"):
+        epobvh.epo(moved, tree)

@@ -2,13 +2,13 @@
 # the build tree's python/ (PYTHONPATH=build/release/python) and installed under the prefix
 # (docs/python.md).
 pybind11_add_module(epobvh_python MODULE src/module.cpp src/scene.cpp src/tree.cpp src/metrics.cpp
-                    src/fit.cpp)
+                    src/fit.cpp src/experiments.cpp)
 set_target_properties(epobvh_python PROPERTIES OUTPUT_NAME _epobvh
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/epobvh)
 target_link_libraries(epobvh_python PRIVATE epobvh::epobvh fmt::fmt)
 target_compile_options(epobvh_python PRIVATE -Wall -Wextra -ffp-contract=off)
 
-set(package_files __init__.py __init__.pyi py.typed)
+set(package_files __init__.py __init__.pyi experiment.pyi py.typed)
 foreach(f ${package_files})
   configure_file(epobvh/${f} ${PROJECT_BINARY_DIR}/python/epobvh/${f} COPYONLY)
   list(APPEND installed ${PROJECT_BINARY_DIR}/python/epobvh/${f})

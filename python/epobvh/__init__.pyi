@@ -4,6 +4,8 @@ from typing import Any, overload
 import numpy as np
 import numpy.typing as npt
 
+from . import experiment as experiment
+
 class Scene:
     """Triangles (float32), with what loading them found."""
 
@@ -210,3 +212,14 @@ def fit(
     leave_one_out: bool = True,
 ) -> FitResult:
     """Fits alpha to columns of SAH, EPO and measured cost per ray (a DataFrame's columns too)."""
+def fit_csv(
+    path: str,
+    scene: str,
+    rays: str,
+    *,
+    loss: str = "none",
+    loss_scale: float = 0.0,
+    intercept: bool = True,
+    leave_one_out: bool = True,
+) -> FitResult:
+    """Fits alpha to the rows of one scene and ray type of a results CSV (`epobvh fit`)."""

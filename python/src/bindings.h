@@ -35,5 +35,6 @@ void bind_scene(py::module_& m);
 void bind_tree(py::module_& m);
 void bind_metrics(py::module_& m);
 void bind_fit(py::module_& m);
+void bind_experiments(py::module_& m);
 
 }  // namespace epobvh::python

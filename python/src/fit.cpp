@@ -10,6 +10,7 @@
 
 #include "bindings.h"
 #include "epobvh/core/error.h"
+#include "epobvh/fit/fit_csv.h"
 
 namespace epobvh::python {
 
@@ -21,6 +22,11 @@ FitLoss loss_named(const std::string& s) {
   for (FitLoss l : {FitLoss::none, FitLoss::huber, FitLoss::cauchy})
     if (s == to_string(l)) return l;
   throw InputError(fmt::format("loss {}: must be none, huber or cauchy", s));
+}
+
+FitOptions options_of(const std::string& loss, double loss_scale, bool intercept,
+                      bool leave_one_out) {
+  return {loss_named(loss), loss_scale, intercept, leave_one_out};
 }
 
 FitResult fit_columns(const py::object& sah, const py::object& epo, const py::object& m,
@@ -37,9 +43,17 @@ FitResult fit_columns(const py::object& sah, const py::object& epo, const py::ob
   for (py::ssize_t i = 0; i < n; ++i)
     rows[i] = {s.data()[i], e.data()[i], c.data()[i], w ? w->data()[i] : 1.0,
                fmt::format("row {}", i)};
-  const FitOptions options{loss_named(loss), loss_scale, intercept, leave_one_out};
+  const FitOptions options = options_of(loss, loss_scale, intercept, leave_one_out);
   py::gil_scoped_release release;
   return fit_alpha(rows, options);
+}
+
+// The population of one scene and ray type of a results CSV, as `epobvh fit --scene --rays`.
+FitResult fit_file(const std::string& path, const std::string& scene, const std::string& rays,
+                   const std::string& loss, double loss_scale, bool intercept, bool leave_one_out) {
+  const FitOptions options = options_of(loss, loss_scale, intercept, leave_one_out);
+  py::gil_scoped_release release;
+  return fit_alpha(read_fit_rows_csv(path, scene, rays), options);
 }
 
 }  // namespace
@@ -86,6 +100,10 @@ void bind_fit(py::module_& m) {
         py::arg("weight") = py::none(), py::kw_only(), py::arg("loss") = "none",
         py::arg("loss_scale") = 0.0, py::arg("intercept") = true, py::arg("leave_one_out") = true,
         "Fits alpha to columns of SAH, EPO and measured cost per ray (fit_alpha, docs/fit.md)");
+  m.def("fit_csv", &fit_file, py::arg("path"), py::arg("scene"), py::arg("rays"), py::kw_only(),
+        py::arg("loss") = "none", py::arg("loss_scale") = 0.0, py::arg("intercept") = true,
+        py::arg("leave_one_out") = true,
+        "Fits alpha to the rows of one scene and ray type of a results CSV (docs/fit.md)");
 }
 
 }  // namespace epobvh::python

@@ -21,4 +21,5 @@ PYBIND11_MODULE(_epobvh, m) {
   epobvh::python::bind_tree(m);
   epobvh::python::bind_metrics(m);
   epobvh::python::bind_fit(m);
+  epobvh::python::bind_experiments(m);
 }

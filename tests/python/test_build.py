@@ -121,7 +121,9 @@ def test_stub_lists_every_option():
     build = next(f for f in stub.body if isinstance(f, ast.FunctionDef) and f.name == "build")
     assert [a.arg for a in build.args.kwonlyargs] == [row["key"] for row in epobvh.build_options()]
     names = {n.name for n in stub.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
-    assert names == {n for n in dir(epobvh) if not n.startswith("_")} - {"epobvh"}
+    submodules = [n for n in stub.body if isinstance(n, ast.ImportFrom) and n.level == 1]
+    names |= {a.asname for n in submodules for a in n.names}
+    assert names == {n for n in dir(epobvh) if not n.startswith("_")}
 
 
 def test_numpy_and_large_integers_are_integers(scene):

@@ -5,9 +5,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
-#include "epobvh/builder/options.h"
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/scene.h"
 
@@ -25,11 +26,6 @@ struct Tree {
 
 // A read-only numpy view of the items of `dtype` at `data`, keeping `owner` alive.
 py::array view(py::dtype dtype, std::vector<py::ssize_t> shape, const void* data, py::handle owner);
-
-// Build options from keyword arguments: each key a row of the option table, each value set as
-// the CLI sets its flag's (BuildOption::set), then check()ed. Throws InputError with the CLI's
-// messages; `builder` non-empty: also for an option that would not change its tree.
-BuildOptions build_options_from(const py::kwargs& kwargs, const std::string& builder);
 
 void bind_scene(py::module_& m);
 void bind_tree(py::module_& m);

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+
 #include "bindings.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/option_table.h"
@@ -45,6 +47,32 @@ py::dtype node_dtype() {
   return py::dtype::from_args(fields);
 }
 
+// Build options from keyword arguments: each key a row of the option table, each value set as
+// the CLI sets its flag's (BuildOption::set), then check()ed; an option that would not change
+// the builder's tree is refused, as the CLI refuses it. InputError with the CLI's messages. An
+// unknown builder is left to build(), whose message lists the valid ones.
+BuildOptions build_options_from(const py::kwargs& kwargs, const std::string& builder) {
+  BuildOptions o;
+  std::vector<const BuildOption*> given;
+  for (const auto& [key, value] : kwargs) {
+    const std::string k = key.cast<std::string>();
+    const BuildOption* row = find_build_option(k);
+    if (!row)
+      throw InputError(
+          fmt::format("unknown option '{}'; valid options: {}", k, build_option_keys()));
+    row->set(o, option_value(value));
+    given.push_back(row);
+  }
+  check(o);
+  const auto& known = builders();
+  if (std::none_of(known.begin(), known.end(), [&](const auto& b) { return b.name == builder; }))
+    return o;
+  for (const BuildOption* row : given)
+    if (const std::string why = unused_reason(*row, builder, o); !why.empty())
+      throw row->error(row->text(o), why);
+  return o;
+}
+
 Tree build_tree(const Scene& scene, const std::string& builder, const py::kwargs& kwargs) {
   const BuildOptions o = build_options_from(kwargs, builder);
   // What the CLI prints as a warning: options that cancel each other's effect.
@@ -82,26 +110,6 @@ py::list option_rows() {
 }
 
 }  // namespace
-
-BuildOptions build_options_from(const py::kwargs& kwargs, const std::string& builder) {
-  BuildOptions o;
-  std::vector<const BuildOption*> given;
-  for (const auto& [key, value] : kwargs) {
-    const std::string k = key.cast<std::string>();
-    const BuildOption* row = find_build_option(k);
-    if (!row)
-      throw InputError(
-          fmt::format("unknown option '{}'; valid options: {}", k, build_option_keys()));
-    row->set(o, option_value(value));
-    given.push_back(row);
-  }
-  check(o);
-  for (const BuildOption* row : given)
-    if (const std::string why = builder.empty() ? "" : unused_reason(*row, builder, o);
-        !why.empty())
-      throw row->error(row->text(o), why);
-  return o;
-}
 
 void bind_tree(py::module_& m) {
   py::class_<Tree>(m, "Tree", "A binary BVH: nodes in depth-first order, the root first")

@@ -112,8 +112,9 @@ def test_bad_keywords_name_the_option(scene, kwargs, message):
 
 
 def test_unknown_builder(scene):
-    with pytest.raises(ValueError, match="unknown builder 'sahh'; valid builders: sah"):
-        epobvh.build(scene, "sahh")
+    for kwargs in ({}, {"alpha": 0.5}):
+        with pytest.raises(ValueError, match="unknown builder 'sahh'; valid builders: sah"):
+            epobvh.build(scene, "sahh", **kwargs)
 
 
 def test_stub_lists_every_option():

@@ -85,6 +85,9 @@ def build(
     lookahead_candidates: int = ...,
     lookahead_cost: str = ...,
     lookahead_frontier: str = ...,
+    opt_alpha: float = ...,
+    opt_iterations: int = ...,
+    opt_candidates: int = ...,
     threads: int = ...,
     seed: int = ...,
 ) -> Tree:

@@ -6,6 +6,7 @@
 #include "epobvh/experiments/measure.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -81,7 +82,8 @@ std::vector<RaySet> make_rays(const Scene& scene, const std::vector<RaySetEntry>
         generate_rays(scene.triangles, to_spec(e), ray_options(scene, camera, e.seed)));
   if (!file.empty()) {
     std::filesystem::create_directories(ray_dir);
-    const std::string tmp = file + ".tmp";
+    // Cells computed at once on one scene may all find its rays damaged and write them.
+    const std::string tmp = fmt::format("{}.tmp.{}", file, ::getpid());
     write_rays(tmp, f);
     std::filesystem::rename(tmp, file);
   }
@@ -157,6 +159,13 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
     m.rays.push_back(r);
   }
   return m;
+}
+
+std::vector<std::string> save_scene_rays(const Scene& scene, const std::vector<RaySetEntry>& rays,
+                                         const std::string& camera, const std::string& ray_dir) {
+  std::vector<std::string> notes;
+  make_rays(scene, rays, camera, ray_dir, notes);
+  return notes;
 }
 
 Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {

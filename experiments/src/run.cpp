@@ -3,242 +3,40 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
-#include <thread>
 
-#include "epobvh/builder/build.h"
-#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
-#include "epobvh/core/scene_io.h"
-#include "epobvh/experiments/cells.h"
-#include "epobvh/experiments/heatmap_file.h"
-#include "epobvh/experiments/measure.h"
 #include "epobvh/experiments/progress.h"
-#include "epobvh/experiments/results.h"
+#include "steps.h"
 
 namespace epobvh {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-bool rendered(const ExperimentConfig& c, const TreeSpec& t) {
-  return std::find(c.heatmap.trees.begin(), c.heatmap.trees.end(), t.label) !=
-         c.heatmap.trees.end();
-}
-
-// Where a scene's rays are kept: named by everything that determines them.
-std::string ray_dir(const std::string& out_dir, const ExperimentConfig& c, const SceneEntry& s) {
-  std::string what = fmt::format("{}|{}|{}", s.path, s.load.keep_degenerate, s.camera);
-  for (const RaySetEntry& r : c.rays)
-    what += fmt::format("|{}:{}x{}:{}:{}", r.type, r.width, r.height, r.count, r.seed);
-  return fmt::format("{}/rays/{}-{}", out_dir, s.name, cell_id(what));
-}
-
-// Builds and measures one tree: the cell's content (rows, and the heat map's file).
-nlohmann::ordered_json compute_cell(const ExperimentConfig& config, const SceneEntry& entry,
-                                    const TreeSpec& tree, const SceneBench& bench,
-                                    const std::string& out_dir, int threads) {
-  BuildOptions options = tree.options;
-  options.threads = threads;
-  const auto start = Clock::now();
-  const Bvh bvh = build(bench.scene().triangles, tree.builder, options);
-  const double build_seconds = since(start);
-  const TreeMeasurement m = bench.measure(bvh);
-
-  nlohmann::ordered_json cell;
-  cell["scene"] = entry.name;
-  cell["tree"] = tree.label;
-  cell["topology_hash"] = fmt::format("{:016x}", topology_hash(bvh));
-  cell["rows"] = result_rows(entry, bench.scene(), tree, build_seconds, m);
-  if (rendered(config, tree)) {
-    const Heatmap h = bench.heatmap(bvh, config.heatmap.width, config.heatmap.height);
-    const std::string file = fmt::format("heatmaps/{}.npy", cell_id(tree.label + entry.name));
-    write_heatmap_npy(out_dir + "/" + file, h);
-    cell["heatmap"] = file;
-  }
-  return cell;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// OUT/run.json: what ran, for the report (the config's name and text, the matrix, the heat maps).
-void write_run_info(const ExperimentConfig& config, const std::string& out_dir,
-                    const RunSummary& summary, const nlohmann::ordered_json& heatmaps,
-                    int threads) {
-  nlohmann::ordered_json info;
-  info["name"] = config.name;
-  info["description"] = config.description;
-  info["config"] = config.file;
-  info["ct"] = config.cost.c_t;
-  info["ci"] = config.cost.c_i;
-  info["scenes"] = nlohmann::ordered_json::array();
-  for (const SceneEntry& s : config.scenes)
-    info["scenes"].push_back({{"name", s.name}, {"spec", s.spec}});
-  info["rays"] = nlohmann::ordered_json::array();
-  for (const RaySetEntry& r : config.rays)
-    info["rays"].push_back({{"type", r.type}, {"count", r.count}, {"seed", r.seed}});
-  info["trees"] = config.trees.size();
-  info["cells"] = summary.cells;
-  info["computed"] = summary.computed;
-  info["skipped"] = summary.skipped;
-  info["threads"] = threads;
-  info["hardware_threads"] = std::thread::hardware_concurrency();
-  info["seconds"] = summary.seconds;
-  info["heatmaps"] = heatmaps;
-  write_file_atomically(out_dir + "/run.json", info.dump(1) + "\n");
-}
-
-// `inner` is `outer` or lies inside it.
-bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
-  std::error_code ec;
-  const auto a = std::filesystem::weakly_canonical(inner, ec),
-             b = std::filesystem::weakly_canonical(outer, ec);
-  const auto [ai, bi] = std::mismatch(a.begin(), a.end(), b.begin(), b.end());
-  return bi == b.end();
-}
-
-void refuse_writing_over_inputs(const ExperimentConfig& config, const std::string& out_dir) {
-  std::vector<std::pair<std::string, std::string>> inputs = {{config.file, "the config"}};
-  for (const SceneEntry& s : config.scenes)
-    if (s.path.rfind("builtin:", 0) != 0) inputs.emplace_back(s.path, s.origin);
-  for (const auto& [input, what] : inputs) {
-    std::error_code ec;
-    if (!std::filesystem::exists(input, ec)) continue;
-    for (const std::string& entry : experiment_outputs()) {
-      const std::filesystem::path written = std::filesystem::path(out_dir) / entry;
-      if (within(input, written))
-        throw InputError(
-            fmt::format("{}: {} is inside the results folder, where the run writes "
-                        "{}; refusing to write over it",
-                        what, input, written.string()));
-    }
-  }
-}
-
-std::string run_json_name(const std::string& out_dir) {
-  std::ifstream in(out_dir + "/run.json", std::ios::binary);
-  if (!in) return "";
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  return j.is_object() && j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>()
-                                                                      : "";
-}
-
-// Another experiment's results, or files that are no experiment's, are never replaced silently.
-void refuse_other_experiment(const ExperimentConfig& config, const std::string& out_dir,
-                             bool force) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(out_dir, ec)) return;
-  if (!fs::is_directory(out_dir, ec))
-    throw InputError(fmt::format("{}: not a folder (the results go into a folder)", out_dir));
-  if (force || fs::is_empty(out_dir, ec)) return;
-  const std::string name = run_json_name(out_dir);
-  if (name == config.name) return;
-  const std::string copy = out_dir + "/config.toml";
-  if (fs::is_regular_file(copy) && fs::is_regular_file(config.file) &&
-      read_text(copy) == read_text(config.file))
-    return;
-  const std::string held = !name.empty() ? fmt::format("the results of experiment '{}'", name)
-                           : fs::exists(copy, ec)
-                               ? "the results of another config (its config.toml differs)"
-                               : "files of no experiment (no run.json, no config.toml)";
-  throw InputError(fmt::format(
-      "{}: holds {}, not of experiment '{}' ({}); refusing to replace them: give another --out, "
-      "or --force to write over its results.csv, results.json, config.toml and run.json",
-      out_dir, held, config.name, config.file));
-}
-
-Scene load_entry(const SceneEntry& e) {
-  try {
-    return load_scene(e.path, e.load);
-  } catch (const InputError& x) {
-    if (e.origin.empty()) throw;
-    throw InputError(fmt::format("{}: {}", e.origin, x.what()));
-  }
-}
-
-bool is_builtin(const SceneEntry& e) { return e.path.rfind("builtin:", 0) == 0; }
-
-// What each scene holds, for the cell keys: a scene file's fingerprint is the recorded one while
-// the file is unchanged, else the file is loaded (so every scene that does not load fails here,
-// before any cell) and its fingerprint recorded.
-std::vector<std::string> scene_contents(const ExperimentConfig& config,
-                                        const SceneFingerprints& fingerprints) {
-  std::vector<std::string> contents;
-  for (const SceneEntry& e : config.scenes) {
-    if (is_builtin(e)) {
-      contents.push_back(builtin_content());
-      continue;
-    }
-    std::optional<std::uint64_t> fp = fingerprints.recorded(e);
-    if (!fp) {
-      const std::string stamp = fingerprints.stamp(e);
-      fp = fingerprint(load_entry(e).triangles);
-      fingerprints.record(e, stamp, *fp);
-    }
-    contents.push_back(fingerprint_content(*fp));
-  }
-  return contents;
-}
-
-struct Matrix {
-  const ExperimentConfig& config;
-  const CellStore& store;
-  std::vector<std::string> contents;       // per scene
-  std::vector<std::vector<bool>> missing;  // per scene and tree
-
-  std::string key(std::size_t s, std::size_t t) const {
-    return cell_key(config, config.scenes[s], contents[s], config.trees[t]);
-  }
-  std::size_t find_missing(std::size_t s) {
-    missing[s].assign(config.trees.size(), false);
-    std::size_t n = 0;
-    for (std::size_t t = 0; t < config.trees.size(); ++t)
-      n += (missing[s][t] = !store.load(key(s, t)));
-    return n;
-  }
-};
+using steps::Clock;
+using steps::since;
 
 // Computes the missing cells of scene s. The scene is loaded now in any case, so its fingerprint
 // is verified: a file edited without changing its recorded stamp gets new keys here.
-void run_scene(Matrix& m, std::size_t s, const SceneFingerprints& fingerprints,
+void run_scene(steps::Matrix& m, std::size_t s, const SceneFingerprints& fingerprints,
                const std::string& out_dir, const RunOptions& options, Progress& progress,
                RunSummary& summary) {
   const ExperimentConfig& config = m.config;
   const SceneEntry& entry = config.scenes[s];
-  const std::string stamp = is_builtin(entry) ? "" : fingerprints.stamp(entry);
   const auto load_start = Clock::now();
-  Scene scene = load_entry(entry);
+  const std::string before = m.contents[s];
+  Scene scene = steps::load_checked(entry, fingerprints, m.contents[s]);
   const double load_seconds = since(load_start);
-  if (!is_builtin(entry)) {
-    const std::uint64_t fp = fingerprint(scene.triangles);
-    if (fingerprint_content(fp) != m.contents[s]) {
-      progress.note(
-          fmt::format("{}: {} changed since its fingerprint was recorded: every cell "
-                      "of the scene is computed again",
-                      entry.name, entry.path));
-      fingerprints.record(entry, stamp, fp);
-      m.contents[s] = fingerprint_content(fp);
-      const auto was = std::count(m.missing[s].begin(), m.missing[s].end(), true);
-      summary.skipped = summary.skipped + was - m.find_missing(s);
-    }
+  if (m.contents[s] != before) {
+    progress.note(
+        fmt::format("{}: {} changed since its fingerprint was recorded: every cell "
+                    "of the scene is computed again",
+                    entry.name, entry.path));
+    const auto was = std::count(m.missing[s].begin(), m.missing[s].end(), true);
+    summary.skipped = summary.skipped + was - m.find_missing(s);
   }
   const SceneBench bench(std::move(scene), config.rays, config.cost, entry.camera,
-                         options.save_rays ? ray_dir(out_dir, config, entry) : "");
+                         options.save_rays ? steps::ray_dir(out_dir, config, entry) : "");
   progress.note(fmt::format(
       "{}: {} triangles, loaded in {:.2f} s, rays and Embree's hits in {:.2f} s", entry.name,
       bench.scene().triangles.size(), load_seconds, bench.prepare_seconds()));
@@ -249,69 +47,33 @@ void run_scene(Matrix& m, std::size_t s, const SceneFingerprints& fingerprints,
     if (!m.missing[s][t]) continue;
     const TreeSpec& tree = config.trees[t];
     const auto cell_start = Clock::now();
-    m.store.store(m.key(s, t), compute_cell(config, entry, tree, bench, out_dir, options.threads));
+    m.store.store(m.key(s, t),
+                  steps::compute_cell(config, entry, tree, bench, out_dir, options.threads));
     ++summary.computed;
     progress.cell_done(entry.name + " / " + tree.label, since(cell_start));
   }
-}
-
-void write_results(const Matrix& m, const std::string& out_dir, RunSummary& summary,
-                   nlohmann::ordered_json& heatmaps) {
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  for (std::size_t s = 0; s < m.config.scenes.size(); ++s)
-    for (std::size_t t = 0; t < m.config.trees.size(); ++t) {
-      const auto cell = m.store.load(m.key(s, t));
-      for (const auto& row : cell->at("rows")) rows.push_back(row);
-      if (cell->contains("heatmap"))
-        heatmaps.push_back({{"scene", m.config.scenes[s].name},
-                            {"tree", m.config.trees[t].label},
-                            {"file", cell->at("heatmap")}});
-    }
-  summary.rows = rows.size();
-  summary.results_csv = out_dir + "/results.csv";
-  summary.results_json = out_dir + "/results.json";
-  write_results_csv(summary.results_csv, rows);
-  write_results_json(summary.results_json, rows);
-}
-
-// Everything that can be wrong with the config or the folder, before anything is written.
-void check_before_writing(const ExperimentConfig& config, const std::string& out_dir,
-                          const RunOptions& options) {
-  check_scene_files(config);
-  refuse_writing_over_inputs(config, out_dir);
-  refuse_other_experiment(config, out_dir, options.force);
 }
 
 }  // namespace
 
 const std::vector<std::string>& experiment_outputs() {
   static const std::vector<std::string> v = {"config.toml", "results.csv", "results.json",
-                                             "run.json",    "cells",       "rays",
-                                             "heatmaps",    "scenes"};
+                                             "run.json",    "plan.json",   "cells",
+                                             "rays",        "heatmaps",    "scenes"};
   return v;
 }
 
 RunSummary run_experiment(const ExperimentConfig& config, const std::string& out_dir,
                           const RunOptions& options) {
   const auto start = Clock::now();
-  check_before_writing(config, out_dir, options);
+  steps::prepare_out_dir(config, out_dir, options);
   ThreadLimit limit(options.threads);
   const CellStore store(out_dir);
   const SceneFingerprints fingerprints(out_dir);
-  std::filesystem::create_directories(out_dir + "/heatmaps");
-  std::error_code ec;
-  const std::string copy = out_dir + "/config.toml";
-  if (std::filesystem::is_regular_file(config.file) &&
-      !std::filesystem::equivalent(config.file, copy, ec))
-    write_file_atomically(copy, read_text(config.file));
 
   RunSummary summary;
   summary.cells = config.scenes.size() * config.trees.size();
-  // Written now as well, so that a run stopped before its end is still known as this experiment.
-  if (!std::filesystem::exists(out_dir + "/run.json"))
-    write_run_info(config, out_dir, summary, nlohmann::ordered_json::array(), options.threads);
-  Matrix m{config, store, scene_contents(config, fingerprints), {}};
-  m.missing.resize(config.scenes.size());
+  steps::Matrix m{config, store, steps::scene_contents(config, fingerprints), {}};
   for (std::size_t s = 0; s < config.scenes.size(); ++s)
     summary.skipped += config.trees.size() - m.find_missing(s);
 
@@ -321,11 +83,8 @@ RunSummary run_experiment(const ExperimentConfig& config, const std::string& out
     if (std::find(m.missing[s].begin(), m.missing[s].end(), true) != m.missing[s].end())
       run_scene(m, s, fingerprints, out_dir, options, progress, summary);
 
-  nlohmann::ordered_json heatmaps = nlohmann::ordered_json::array();
-  write_results(m, out_dir, summary, heatmaps);
+  steps::write_outputs(m, out_dir, summary, options.threads, start);
   progress.finish();
-  summary.seconds = since(start);
-  write_run_info(config, out_dir, summary, heatmaps, options.threads);
   return summary;
 }
 

@@ -69,4 +69,10 @@ class SceneBench {
   std::unique_ptr<Impl> impl_;
 };
 
+// The ray sets a SceneBench of these arguments uses, generated (or found intact) and saved under
+// `ray_dir` without tracing them: what a plan prepares once per scene for its cells. Returns
+// SceneBench::notes().
+std::vector<std::string> save_scene_rays(const Scene& scene, const std::vector<RaySetEntry>& rays,
+                                         const std::string& camera, const std::string& ray_dir);
+
 }  // namespace epobvh

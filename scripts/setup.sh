@@ -12,6 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
   libassimp-dev libstb-dev zlib1g-dev
   python3 python3-matplotlib python3-pandas python3-numpy
+  snakemake
 )
 
 missing=()

@@ -102,10 +102,9 @@ nlohmann::ordered_json plan_scene(const ExperimentConfig& config, std::size_t s,
 }  // namespace
 
 CellResources estimate_resources(std::uint64_t triangles, std::uint64_t rays) {
-  // Upper bounds from the peak resident size of cells of the shared scenes with spatial splits
-  // (docs/experiments.md): the scene, the tree with up to twice the references, Embree's
-  // reference scene and EPO's work per triangle; the ray, Embree's hit and the counts per ray.
-  constexpr std::uint64_t base_mb = 256, per_triangle = 1536, per_ray = 160;
+  // About twice the peak resident size measured on shared scenes (docs/experiments.md), a margin
+  // for the builders and budgets not measured; a job that outgrows its memory is killed.
+  constexpr std::uint64_t base_mb = 64, per_triangle = 512, per_ray = 96;
   CellResources r;
   r.mem_mb = base_mb + (triangles * per_triangle + rays * per_ray + (1u << 20) - 1) / (1u << 20);
   // Below ~100k triangles a cell takes a second or two: more single-threaded cells at once pack

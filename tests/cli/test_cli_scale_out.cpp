@@ -164,6 +164,23 @@ TEST(CliScaleOut, WhatIsNotThePlansIsStatus2) {
   }
 }
 
+// A scene file edited after planning: the plan's keys hold its old content.
+TEST(CliScaleOut, SceneChangedSincePlanningIsStatus2) {
+  TempDir dir;
+  const std::string obj = dir.file("tri.obj"), config = dir.file("s.toml"), out = dir.file("out");
+  std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\n";
+  std::ofstream(config) << "[[scene]]\nspec = \"tri.obj\"\n[[rays]]\ntype = \"diffuse\"\n"
+                           "count = 50\n[[builder]]\nname = \"median\"\n";
+  ok(dir, {"experiment", "plan", config, "--out", out});
+  std::ofstream(obj) << "v 0 0 0\nv 2 0 0\nv 0 2 0\nv 0 0 2\nf 1 2 3\nf 1 2 4\n";
+  const CliResult r = run_cli(dir, {"experiment", "cell", out, cell_ids(out).front()});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find(obj + " changed since " + out + " was planned; plan again"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out + "/cells/" + cell_ids(out).front() + ".json"));
+}
+
 // The workflow's local run, once from nothing and once more with every output there.
 TEST(CliScaleOut, SnakemakeWorkflowGivesTheResultsOfRun) {
   const std::string snakemake = "/usr/bin/snakemake";

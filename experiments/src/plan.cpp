@@ -24,6 +24,12 @@ std::string again(const std::string& config, const std::string& out_dir) {
   return fmt::format("plan again: epobvh experiment plan {} --out {}", config, out_dir);
 }
 
+InputError scene_changed(const SceneEntry& e, const std::string& config,
+                         const std::string& out_dir) {
+  return InputError(fmt::format("{}: {} changed since {} was planned; {}", e.origin, e.path,
+                                out_dir, again(config, out_dir)));
+}
+
 std::uint64_t rays_traced(const ExperimentConfig& c, const TreeSpec& tree) {
   std::uint64_t n = 0;
   for (const RaySetEntry& r : c.rays) n += r.count;
@@ -70,8 +76,7 @@ Plan read_plan(const std::string& out_dir) {
     const SceneEntry& e = p.config.scenes[s];
     const auto fp = steps::is_builtin(e) ? std::nullopt : fingerprints.recorded(e);
     if (!steps::is_builtin(e) && (!fp || fingerprint_content(*fp) != p.contents[s]))
-      throw InputError(fmt::format("{}: {} changed since {} was planned; {}", e.origin, e.path,
-                                   out_dir, again(config, out_dir)));
+      throw scene_changed(e, config, out_dir);
   }
   // Another version of epobvh keys its cells otherwise: its plan names cells this one never
   // stores.
@@ -173,8 +178,7 @@ CellSummary run_cell(const std::string& out_dir, const std::string& id, const Ru
   Scene scene = steps::load_entry(entry);
   if (!steps::is_builtin(entry) &&
       fingerprint_content(fingerprint(scene.triangles)) != p.contents[i / trees])
-    throw InputError(fmt::format("{}: {} changed since {} was planned; {}", entry.origin,
-                                 entry.path, out_dir, again(p.config.file, out_dir)));
+    throw scene_changed(entry, p.config.file, out_dir);
   const SceneBench bench(std::move(scene), p.config.rays, p.config.cost, entry.camera,
                          steps::ray_dir(out_dir, p.config, entry));
   for (const std::string& n : bench.notes())

@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include "commands.h"
@@ -10,6 +12,8 @@
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
+#include "epobvh/metrics/ray_stats.h"
+#include "epobvh/metrics/trace.h"
 #include "json.h"
 
 namespace epobvh::cli {
@@ -53,14 +57,43 @@ std::string optimized_description(const Tree& tree, const BuildOptions& o) {
 
 nlohmann::json to_json(const Objective& o) { return {{"sah", o.sah}, {"epo", o.epo}, {"p", o.p}}; }
 
+// The measured-cost acceptance's cost: the counting traversal's mean cost per ray over the
+// training sets (weighted by their sizes).
+std::function<double(const Bvh&)> training_cost(const Scene& scene, const std::string& spec,
+                                                std::uint64_t seed, CostConstants cost) {
+  std::vector<RaySetSpec> specs;
+  try {
+    specs = parse_ray_spec(spec);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--accept-rays {}: {}", spec, e.what()));
+  }
+  RayOptions o;
+  o.seed = seed;
+  auto sets =
+      std::make_shared<std::vector<RaySet>>(staged("generating the training rays " + spec, [&] {
+        return generate_rays(scene.triangles, specs, o);
+      }));
+  const std::vector<Triangle>* tris = &scene.triangles;
+  return [sets, tris, cost](const Bvh& bvh) {
+    const Traverser tree(bvh, *tris);
+    double sum = 0, n = 0;
+    for (const RaySet& s : *sets) {
+      sum += ray_stats(s, trace(tree, s), cost).mean_cost * double(s.rays.size());
+      n += double(s.rays.size());
+    }
+    return n > 0 ? sum / n : 0.0;
+  };
+}
+
 }  // namespace
 
 void add_optimize_command(CLI::App& app) {
   struct Args {
-    std::string spec, bvh, out, alpha_from, log;
+    std::string spec, bvh, out, alpha_from, log, accept_rays;
     BuildOptions build;
     LoadOptions load;
     double time_limit = 0;
+    std::uint64_t accept_seed = 2;
   };
   auto [cmd, args] = add_command<Args>(
       app, "optimize",
@@ -97,6 +130,13 @@ void add_optimize_command(CLI::App& app) {
       *cmd, time_limit, [a = args.get()](const OptionValue& v) { a->time_limit = to_number(v); },
       "stop after this many seconds (the tree then depends on the machine's speed)");
   output_path(*cmd, cmd->add_option("--log", args->log, "write the objective per round as JSON"));
+  cmd->add_option("--accept-rays", args->accept_rays,
+                  "keep a round only if the measured cost on these training rays drops (a ray "
+                  "spec, e.g. diffuse:100000)")
+      ->check([](const std::string& v) { return v.empty() ? std::string("empty ray spec") : ""; });
+  cmd->add_option("--accept-seed", args->accept_seed,
+                  "seed of the training rays; measure the result on rays of another seed")
+      ->default_str("2");
   add_build_options(*cmd, args->build, {"ct", "ci", "threads"});
   add_load_options(*cmd, args->load);
   cmd->callback([args] {
@@ -107,14 +147,21 @@ void add_optimize_command(CLI::App& app) {
     ReinsertionOptions o = reinsertion_options(args->build);
     o.time_limit = args->time_limit;
     ThreadLimit limit(args->build.threads);
+    if (!args->accept_rays.empty())
+      o.measured_cost =
+          training_cost(scene, args->accept_rays, args->accept_seed, args->build.cost);
     ReinsertionResult r;
     {
       Stage s(fmt::format("optimizing at alpha {}", o.alpha));
       r = optimize_reinsertion(tree.bvh, scene.triangles, o, [&](const ReinsertionRound& round) {
+        const std::string measured = std::isnan(round.measured)
+                                         ? std::string()
+                                         : fmt::format(", measured {:.4f} ({})", round.measured,
+                                                       round.accepted ? "kept" : "undone");
         fmt::print(stderr,
-                   "epobvh: round {}/{}: {} moves, SAH {:.4f}, EPO {:.4f}, p {:.4f}, {:.1f} s\n",
+                   "epobvh: round {}/{}: {} moves, SAH {:.4f}, EPO {:.4f}, p {:.4f}{}, {:.1f} s\n",
                    round.round, o.iterations, round.moves, round.objective.sah, round.objective.epo,
-                   round.objective.p, round.seconds);
+                   round.objective.p, measured, round.seconds);
       });
     }
     write_bvh(args->out,
@@ -122,18 +169,25 @@ void add_optimize_command(CLI::App& app) {
     fmt::print("{}: p {:.4f} -> {:.4f} (SAH {:.4f} -> {:.4f}, EPO {:.4f} -> {:.4f}), {} moves{}\n",
                args->out, r.input.p, r.output.p, r.input.sah, r.output.sah, r.input.epo,
                r.output.epo, r.moves, r.kept_input ? " (no gain: the input kept)" : "");
+    if (o.measured_cost)
+      fmt::print("measured cost on the training rays ({}, seed {}): {:.4f} -> {:.4f}\n",
+                 args->accept_rays, args->accept_seed, r.input_measured, r.output_measured);
     if (args->log.empty()) return;
     nlohmann::json rounds = nlohmann::json::array();
     for (const ReinsertionRound& round : r.rounds)
       rounds.push_back({{"round", round.round},
                         {"moves", round.moves},
                         {"seconds", round.seconds},
-                        {"objective", to_json(round.objective)}});
+                        {"objective", to_json(round.objective)},
+                        {"measured", round.measured},
+                        {"accepted", round.accepted}});
     write_json(args->log, {{"alpha", o.alpha},
                            {"input", to_json(r.input)},
                            {"output", to_json(r.output)},
                            {"moves", r.moves},
                            {"kept_input", r.kept_input},
+                           {"input_measured", r.input_measured},
+                           {"output_measured", r.output_measured},
                            {"rounds", rounds}});
   });
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <queue>
 
 #include "epobvh/builder/surface_index.h"
@@ -440,6 +441,8 @@ ReinsertionResult optimize_reinsertion(
   // A round takes a slice of the nodes ranked costliest first, the next slice once the round
   // gains little: every node gets its turn before the optimiser gives up.
   double p = opt.tracked().p;
+  const bool measuring = bool(options.measured_cost);
+  if (measuring) r.input_measured = r.output_measured = options.measured_cost(bvh);
   std::size_t slice = 0;
   bool out_of_time = false;
   for (int round = 1; round <= options.iterations && !out_of_time; ++round) {
@@ -447,16 +450,27 @@ ReinsertionResult optimize_reinsertion(
     if (ranked.size() <= slice * batch) break;
     ReinsertionRound log;
     log.round = round;
+    std::optional<Reinserter> before;
+    if (measuring) before = opt;
     for (std::size_t i = slice * batch; i < ranked.size(); ++i) {
       if (timed && (out_of_time = seconds() > options.time_limit)) break;
       log.moves += opt.move(ranked[i]);
     }
-    r.moves += log.moves;
+    if (measuring && log.moves > 0) {
+      std::vector<std::uint32_t> ids;
+      log.measured = options.measured_cost(to_bvh(opt.tree(), bvh, ids));
+      log.accepted = log.measured < r.output_measured;
+      if (log.accepted)
+        r.output_measured = log.measured;
+      else
+        opt = std::move(*before);
+    }
+    if (log.accepted) r.moves += log.moves;
     log.objective = opt.tracked();
     log.seconds = seconds();
     r.rounds.push_back(log);
     if (progress) progress(log);
-    if (p - log.objective.p < options.min_gain * std::abs(p)) ++slice;
+    if (!log.accepted || p - log.objective.p < options.min_gain * std::abs(p)) ++slice;
     p = log.objective.p;
   }
   r.tracked = opt.tracked();
@@ -470,6 +484,7 @@ ReinsertionResult optimize_reinsertion(
   if (!(r.output.p <= r.input.p)) {
     r.bvh = bvh;
     r.output = r.input;
+    r.output_measured = r.input_measured;
     r.kept_input = true;
   }
   return r;

@@ -15,7 +15,9 @@
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/validate.h"
 #include "epobvh/metrics/epo.h"
+#include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/sah.h"
+#include "epobvh/metrics/trace.h"
 
 namespace epobvh {
 namespace {
@@ -121,6 +123,45 @@ TEST(Reinsertion, OptSuffixBuildsAndOptimises) {
   EXPECT_TRUE(unused_reason(*find_build_option("spatial_price"), "sbvh+opt", o).empty());
   o.opt_alpha = 0;
   EXPECT_FALSE(unused_reason(*find_build_option("opt_candidates"), "sah+opt", o).empty());
+}
+
+// The measured-cost acceptance keeps a round only where the traced cost on the training rays
+// drops: the costs it reports are those of an independent trace of the trees, every kept round
+// is below the last kept one, and a cost that rises on every call undoes every round.
+TEST(Reinsertion, MeasuredAcceptanceKeepsOnlyTheRoundsThatLowerTheCost) {
+  const auto t = scene("room", 3000);
+  const Bvh in = build(t, "sbvh", BuildOptions{});
+  RayOptions ro;
+  ro.seed = 2;
+  const RaySet train = generate_rays(t, parse_ray_spec("diffuse:5000").front(), ro);
+  const auto traced = [&](const Bvh& b) {
+    return ray_stats(train, trace(Traverser(b, t), train), CostConstants{}).mean_cost;
+  };
+  ReinsertionOptions o = options(0.5, 8);
+  o.measured_cost = traced;
+  const ReinsertionResult r = optimize_reinsertion(in, t, o);
+  EXPECT_EQ(r.input_measured, traced(in));
+  EXPECT_EQ(r.output_measured, traced(r.bvh));
+  double kept = r.input_measured;
+  for (const ReinsertionRound& round : r.rounds) {
+    if (round.moves == 0) continue;
+    if (round.accepted) {
+      EXPECT_LT(round.measured, kept) << round.round;
+      kept = round.measured;
+    } else {
+      EXPECT_GE(round.measured, kept) << round.round;
+    }
+  }
+  EXPECT_EQ(kept, r.output_measured);
+  EXPECT_LT(r.output_measured, r.input_measured);
+  EXPECT_EQ(validate(r.bvh, t), std::vector<std::string>{});
+
+  int calls = 0;
+  o.measured_cost = [&](const Bvh&) { return double(++calls); };
+  const ReinsertionResult none = optimize_reinsertion(in, t, o);
+  EXPECT_TRUE(none.bvh == in);
+  EXPECT_EQ(none.moves, 0u);
+  for (const ReinsertionRound& round : none.rounds) EXPECT_TRUE(!round.accepted || !round.moves);
 }
 
 }  // namespace

@@ -51,6 +51,23 @@ TEST(CliOptimize, BadInputIsRefused) {
   r = run_cli(dir, {"optimize", "builtin:tilted?tris=2000", "--bvh", in, "-o", out});
   EXPECT_EQ(r.status, 2) << describe(r);
   EXPECT_NE(r.err.find("another scene"), std::string::npos) << r.err;
+  r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--accept-rays", "diffuse:x"});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("--accept-rays diffuse:x"), std::string::npos) << r.err;
+}
+
+// With training rays the optimiser reports their measured cost before and after, per round too.
+TEST(CliOptimize, TrainingRaysSteerTheAcceptance) {
+  TempDir dir;
+  const std::string in = dir.file("in.bvh"), out = dir.file("out.bvh");
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "median", "-o", in}).status, 0);
+  const CliResult r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--accept-rays",
+                                    "diffuse:3000", "--accept-seed", "5"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(r.out.find("measured cost on the training rays (diffuse:3000, seed 5)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("(kept)"), std::string::npos) << r.err;
 }
 
 }  // namespace

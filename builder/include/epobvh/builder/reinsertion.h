@@ -11,6 +11,7 @@
 // Moves are made one after another in a fixed order: the tree is the same for any thread count,
 // unless a time limit stops the run (then it depends on the machine's speed).
 
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -33,6 +34,11 @@ struct ReinsertionOptions {
   double batch = 0.05;
   double min_gain = 1e-3;
   double time_limit = 0;  // seconds; 0: none. A limit makes the tree depend on the machine.
+  // The measured-cost acceptance: when set, a round is kept only if this cost of the tree (the
+  // caller's measurement, say the counting traversal's cost on a training ray set) drops below
+  // the last kept tree's; otherwise the round is undone and the next slice of nodes is tried.
+  // The builder cannot trace rays (it does not depend on metrics/), hence a callback.
+  std::function<double(const Bvh&)> measured_cost;
 };
 
 // The objective's terms. epo is 0 when alpha is 0 (not computed).
@@ -43,8 +49,11 @@ struct Objective {
 struct ReinsertionRound {
   int round = 0;  // 1-based
   std::size_t moves = 0;
-  Objective objective;  // the optimiser's bookkeeping after the round
+  Objective objective;  // the optimiser's bookkeeping after the round (or its undoing)
   double seconds = 0;   // since the start
+  // With measured_cost: the round's tree's measured cost, and whether the round was kept.
+  double measured = NAN;
+  bool accepted = true;
 };
 
 struct ReinsertionResult {
@@ -55,7 +64,9 @@ struct ReinsertionResult {
   // the moves are scored as if each reference's piece were a triangle of its own).
   Objective tracked;
   std::vector<ReinsertionRound> rounds;
-  std::size_t moves = 0;
+  std::size_t moves = 0;  // of the rounds kept
+  // With measured_cost: the measured cost of the input and of the tree returned.
+  double input_measured = NAN, output_measured = NAN;
   bool kept_input = false;  // the optimised tree was not better (floating error): bvh is the input
 };
 

@@ -23,6 +23,8 @@ long_under_sanitizers+='|SameTreeForAnyThreadCount|SpatialPriceRationsTheReferen
 long_under_sanitizers+='|UnsplittingSavesReferences)|Sbvh\.(SameTreeForOneAndTwoThreads'
 long_under_sanitizers+='|ValidWithinTheCapAndBetterThanSahOnTiltedWalls)'
 long_under_sanitizers+='|EmbreeBuilderShared\.SponzaDabrovic|EmbreeAgreement\.EveryBuilderOnBuiltinScenes'
+long_under_sanitizers+='|Lookahead\.(ValidInEveryModeAndSameForOneAndTwoThreads|DepthOneIsTheGreedyBuilderOfTheSameCost)'
+long_under_sanitizers+='|Reinsertion\.ValidAndNeverWorseOnEveryInput'
 
 timings=()
 start=$SECONDS

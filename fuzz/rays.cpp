@@ -1,5 +1,6 @@
 // The ray file reader: every ray it returns can go to a traversal (finite origin, a finite
-// direction whose squared length is a positive float, 0 <= tmin <= tmax) and a primary set has width x height rays.
+// direction whose squared length is a positive float, 0 <= tmin <= tmax) and a primary set has
+// width x height rays.
 #include "epobvh/metrics/rays.h"
 
 #include <cmath>

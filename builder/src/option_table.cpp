@@ -152,8 +152,8 @@ const Builders spatial_users = {"sbvh", "epo", "lookahead"};
 const Builders costed = {"sah",         "sweep", "sbvh",     "embree-medium",
                          "embree-high", "epo",   "lookahead"};
 // embree-low takes max_leaf for both of its leaf limits (docs/builders.md).
-const Builders min_leaf_users = {"sah",         "sweep", "median",   "sbvh", "embree-medium",
-                                 "embree-high", "epo",   "lookahead"};
+const Builders min_leaf_users = {"sah",           "sweep",       "median", "sbvh",
+                                 "embree-medium", "embree-high", "epo",    "lookahead"};
 constexpr OptionRange positive = {.min = 0, .above_min = true};
 
 std::vector<BuildOption> rows() {
@@ -176,8 +176,8 @@ std::vector<BuildOption> rows() {
       set_in(ConfigTable::costs,
              number("ci", c_i, positive, costed,
                     "c_i, the cost of a ray-triangle test; also of the metrics")),
-      when(epo_cost,
-           number("alpha", &O::alpha, {0, 1}, epo, "EPO weight of the split cost (0: the sah tree)")),
+      when(epo_cost, number("alpha", &O::alpha, {0, 1}, epo,
+                            "EPO weight of the split cost (0: the sah tree)")),
       flag("spatial_splits", field(&O::spatial_splits), epo,
            "spatial splits (SBVH), EPO-aware under the SAH+EPO cost"),
       when(spatial, number("spatial_price", &O::spatial_price, {0, 1e6}, spatial_users,
@@ -192,9 +192,10 @@ std::vector<BuildOption> rows() {
       when(spatial, flag("no_unsplit", negated(&O::spatial_unsplit), spatial_users,
                          "no SBVH reference unsplitting: a straddling reference always goes to "
                          "both sides")),
-      when(epo_cost, number("presplit_budget", &O::presplit_budget, {0, 4}, epo,
-             "pre-split triangles up to this many extra references, as a fraction of the "
-             "triangles")),
+      when(epo_cost,
+           number("presplit_budget", &O::presplit_budget, {0, 4}, epo,
+                  "pre-split triangles up to this many extra references, as a fraction of the "
+                  "triangles")),
       when(
           presplitting,
           choice("presplit_priority", &O::presplit_by_overlap,
@@ -202,12 +203,14 @@ std::vector<BuildOption> rows() {
                  epo,
                  "which triangles to pre-split first: overlap (most foreign surface in their "
                  "box) or area")),
-      when(epo_cost, choice("epo_weight", &O::epo_depth_weight,
-             std::vector<std::pair<std::string_view, Weight>>{
-                 {"auto", std::nullopt}, {"depth", true}, {"plain", false}},
-             epo,
-             "weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); auto: depth, "
-             "plain with spatial splits")),
+      when(epo_cost,
+           choice(
+               "epo_weight", &O::epo_depth_weight,
+               std::vector<std::pair<std::string_view, Weight>>{
+                   {"auto", std::nullopt}, {"depth", true}, {"plain", false}},
+               epo,
+               "weight of a child's overlap: depth (depth-aware) or plain (c_i |X|); auto: depth, "
+               "plain with spatial splits")),
       when(epo_cost,
            integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
                    "nodes of fewer references are split by the SAH alone, without EPO estimate; "

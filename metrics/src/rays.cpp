@@ -210,7 +210,8 @@ RaySet primary_rays(const std::vector<Triangle>& triangles, const RaySetSpec& sp
 
 bool valid_ray(const Ray& r) {
   return within(r.org, kMaxRayCoordinate) && within(r.dir, kMaxRayCoordinate) &&
-         max_abs(r.dir) >= kMinRayDirection && r.tmin >= 0 && !std::isnan(r.tmax) && r.tmax >= r.tmin;
+         max_abs(r.dir) >= kMinRayDirection && r.tmin >= 0 && !std::isnan(r.tmax) &&
+         r.tmax >= r.tmin;
 }
 
 void check_rays(const RaySet& set, std::string_view what) {

@@ -72,8 +72,7 @@ TEST(Lookahead, CandidatesAreCheapestFirstAndLedByTheGreedySplit) {
   // Each candidate's cost is the SAH split cost of the sides it names.
   for (const auto& c : list) {
     SahBin l, r;
-    for (const Reference& ref : refs)
-      (c.map.bin(ref, c.axis) < c.bin ? l : r).add(ref.bounds);
+    for (const Reference& ref : refs) (c.map.bin(ref, c.axis) < c.bin ? l : r).add(ref.bounds);
     EXPECT_DOUBLE_EQ(c.cost, cost.split_cost(root, l, r)) << c.axis << " " << c.bin;
   }
 }

@@ -76,9 +76,7 @@ struct LookaheadSearch {
     const Probe probe = sah_twin(search);
     const SahCost& sah = sah_part(cost);
     std::vector<double> score(list.size());
-    auto score_one = [&](std::size_t i) {
-      score[i] = scored(probe, sah, node, cost, list[i]);
-    };
+    auto score_one = [&](std::size_t i) { score[i] = scored(probe, sah, node, cost, list[i]); };
     if (node.size() >= kParallelSize)
       tbb::parallel_for(std::size_t(0), list.size(), score_one);
     else

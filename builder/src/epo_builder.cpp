@@ -154,9 +154,7 @@ Bvh build_epo(const std::vector<Triangle>& triangles, const BuildOptions& option
 
 Bvh build_lookahead_epo(const std::vector<Triangle>& triangles, const BuildOptions& options,
                         EpoBuildStats& stats) {
-  const Lookahead<EpoCost> wrap{options.lookahead_depth, options.lookahead_candidates,
-                                options.min_leaf, options.max_leaf,
-                                options.lookahead_subtree_frontier};
+  const Lookahead<EpoCost> wrap = lookahead<EpoCost>(options);
   return finish(triangles, options, stats, wrap);
 }
 

@@ -71,9 +71,7 @@ Bvh build_sbvh(const std::vector<Triangle>& triangles, const BuildOptions& optio
 
 Bvh build_lookahead_sah(const std::vector<Triangle>& triangles, const BuildOptions& options,
                         SpatialBuildStats* stats) {
-  const Lookahead<SahCost> wrap{options.lookahead_depth, options.lookahead_candidates,
-                                options.min_leaf, options.max_leaf,
-                                options.lookahead_subtree_frontier};
+  const Lookahead<SahCost> wrap = lookahead<SahCost>(options);
   if (!options.spatial_splits) return binned_sah(triangles, options, wrap);
   return sbvh(triangles, options, stats, wrap);
 }

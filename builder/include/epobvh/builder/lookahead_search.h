@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "epobvh/builder/binned_search.h"
+#include "epobvh/builder/options.h"
 #include "epobvh/builder/sah_cost.h"
 #include "epobvh/builder/spatial_search.h"
 #include "epobvh/builder/split_search.h"
@@ -162,5 +163,12 @@ struct Lookahead {
     return {std::move(s), depth, candidates, min_leaf, max_leaf, estimate_frontier};
   }
 };
+
+// The look-ahead of the `lookahead` builder's options.
+template <SplitCost C>
+Lookahead<C> lookahead(const BuildOptions& o) {
+  return {o.lookahead_depth, o.lookahead_candidates, o.min_leaf, o.max_leaf,
+          o.lookahead_subtree_frontier};
+}
 
 }  // namespace epobvh

@@ -1,6 +1,7 @@
-// Throughput of the counting traversal kernel beside Embree's rtcIntersect1 on the same rays and
-// threads, and the measured diffuse cost of Embree MEDIUM trees (to compare with the reference
-// figures of ../shared/REFERENCES.md). Prints a Markdown table for docs/benchmarks.md.
+// Throughput of the counting traversal kernel and of the timing kernel (fast_traversal.h) beside
+// Embree's rtcIntersect1 on the same rays and threads, and the measured diffuse cost of Embree
+// MEDIUM trees (to compare with the reference figures of ../shared/REFERENCES.md). Prints a
+// Markdown table for docs/benchmarks.md.
 //
 //   bench_trace [--threads N] [--rays N] [--repeat R] [SCENE...]
 //
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,7 @@
 #include "epobvh/metrics/embree_reference.h"
 #include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/sah.h"
+#include "epobvh/metrics/timed_trace.h"
 
 using namespace epobvh;
 
@@ -80,6 +83,7 @@ void bench_scene(const std::string& spec, const Args& a) {
   const Bvh bvh = build(tris, "embree-medium", bo);
   ThreadLimit limit(a.threads);
   const Traverser tree(bvh, tris);
+  const FastTraverser fast(bvh, tris);
   const EmbreeReference embree(tris);
   const std::string name = std::filesystem::path(spec).stem().stem().string();
   const std::string spec_rays =
@@ -91,12 +95,19 @@ void bench_scene(const std::string& spec, const Args& a) {
     const double t_ours = best_seconds(a.repeat, [&] { return (ours = trace(tree, set)).seconds; });
     const double t_embree =
         best_seconds(a.repeat, [&] { return (ref = embree.trace(set)).seconds; });
+    const double t_fast = best_seconds(a.repeat, [&] {
+      const TraceTiming timed = time_trace(fast, set, 1);
+      if (first_disagreement(timed, ours) != set.rays.size())
+        throw std::logic_error("the timing kernel's hits differ from the counting kernel's");
+      return timed.ns_per_ray * 1e-9 * double(set.rays.size());
+    });
     const RayTypeStats s = ray_stats(set, ours, bo.cost);
     const double n = double(set.rays.size()) * 1e-6;
-    std::printf("| %s | %zu | %s | %.2f | %.2f | %.3f | %.2f | %.2f | %.3f | %.6f |\n",
-                name.c_str(), tris.size(), to_string(set.kind), n / t_ours, n / t_embree,
-                t_embree / t_ours, sah(bvh, bo.cost), s.mean_cost, s.lcv,
-                agreement(set, ours, ref));
+    std::printf(
+        "| %s | %zu | %s | %.2f | %.2f | %.2f | %.3f | %.3f | %.2f | %.2f | %.3f | %.6f |\n",
+        name.c_str(), tris.size(), to_string(set.kind), n / t_ours, n / t_fast, n / t_embree,
+        t_embree / t_ours, t_embree / t_fast, sah(bvh, bo.cost), s.mean_cost, s.lcv,
+        agreement(set, ours, ref));
     std::fflush(stdout);
   }
 }
@@ -110,7 +121,8 @@ int main(int argc, char** argv) {
       "max leaf 4); zero-area triangles kept\n\n",
       ThreadLimit(a.threads).threads(), static_cast<unsigned long long>(a.rays), a.repeat);
   std::printf(
-      "| scene | triangles | rays | ours Mrays/s | Embree Mrays/s | ours / Embree | SAH | "
-      "measured cost | LCV | agreement |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
+      "| scene | triangles | rays | counting Mrays/s | timing Mrays/s | Embree Mrays/s | "
+      "counting / Embree | timing / Embree | SAH | measured cost | LCV | agreement |\n"
+      "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& s : a.scenes) bench_scene(s, a);
 }

@@ -69,11 +69,17 @@ FitLoss parse_loss(const std::string& s) {
   throw InputError(fmt::format("--loss {}: must be none, huber or cauchy", s));
 }
 
+FitTarget parse_cost(const std::string& s) {
+  for (FitTarget t : {FitTarget::counts, FitTarget::time})
+    if (s == to_string(t)) return t;
+  throw InputError(fmt::format("--cost {}: must be counts or time", s));
+}
+
 }  // namespace
 
 void add_fit_command(CLI::App& app) {
   struct Args {
-    std::string csv, scene, rays, loss = "none", json;
+    std::string csv, scene, rays, loss = "none", cost = "counts", json;
     double loss_scale = 0;
     bool no_intercept = false;
   };
@@ -85,6 +91,10 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "only this scene (default: every scene)");
   cmd->add_option("--rays", args->rays, "only this ray type: diffuse, primary, ao (default: all)");
   cmd->add_option("--loss", args->loss, "none, huber or cauchy")->capture_default_str();
+  cmd->add_option("--cost", args->cost,
+                  "the measured cost m to fit: counts (m_mean, c_t inner + c_i tris per ray) or "
+                  "time (the timing kernel's ns per ray on one thread)")
+      ->capture_default_str();
   static const BuildOption loss_scale{
       .key = "loss_scale",
       .kind = OptionKind::number,
@@ -104,7 +114,7 @@ void add_fit_command(CLI::App& app) {
     std::size_t fitted = 0;
     std::set<std::string> scenes, ray_types;  // present, for the message when none is selected
     std::vector<std::string> failed;
-    for (const FitGroup& g : read_fit_groups_csv(args->csv)) {
+    for (const FitGroup& g : read_fit_groups_csv(args->csv, parse_cost(args->cost))) {
       scenes.insert(g.scene);
       ray_types.insert(g.rays);
       if ((!args->scene.empty() && g.scene != args->scene) ||
@@ -115,7 +125,8 @@ void add_fit_command(CLI::App& app) {
       try {
         const FitResult f = fit_alpha(g.rows, o);
         fmt::print("{}\n", fit_report_text(f));
-        fits.push_back({{"scene", g.scene}, {"rays", g.rays}, {"fit", to_json(f)}});
+        fits.push_back(
+            {{"scene", g.scene}, {"rays", g.rays}, {"cost", args->cost}, {"fit", to_json(f)}});
       } catch (const InputError& e) {
         // One population that cannot be fitted does not hide the others' fits.
         fmt::print("cannot fit: {}\n\n", e.what());

@@ -75,7 +75,7 @@ void add_metrics_command(CLI::App& app) {
     std::vector<RayTypeStats> measured;
     if (trace_rays) {
       const auto sets = ray_sets(scene, args->rays, args->build.seed);
-      TraceOptions to{mo.cost, args->build.threads, !args->rays.no_embree};
+      TraceOptions to{mo.cost, args->build.threads, !args->rays.no_embree, args->rays.timed};
       measured = staged(
           "tracing", [&] { return measure_traversal(tree.bvh, scene.triangles, sets, to).sets; });
       print_ray_stats(measured);

@@ -71,7 +71,8 @@ void add_trace_command(CLI::App& app) {
       throw InputError("give --compare or --compare-builder, not both");
     const Scene scene = load(args->spec, args->load);
     const auto sets = ray_sets(scene, args->rays, args->build.seed);
-    const TraceOptions to{args->build.cost, args->build.threads, !args->rays.no_embree};
+    const TraceOptions to{args->build.cost, args->build.threads, !args->rays.no_embree,
+                          args->rays.timed};
 
     std::vector<Traced> traced;
     traced.push_back(

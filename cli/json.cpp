@@ -99,7 +99,12 @@ nlohmann::json to_json(const RayTypeStats& s) {
           {"trace_seconds", s.trace_seconds},
           {"mrays_per_second", s.mrays_per_second},
           {"embree_seconds", s.embree_seconds},
-          {"embree_mrays_per_second", s.embree_mrays_per_second}};
+          {"embree_mrays_per_second", s.embree_mrays_per_second},
+          {"timed", s.timed_repeats == 0 ? nlohmann::json()
+                                         : nlohmann::json{{"repeats", s.timed_repeats},
+                                                          {"threads", s.timed_threads},
+                                                          {"ns_per_ray_1t", s.timed_ns_per_ray_1t},
+                                                          {"ns_per_ray", s.timed_ns_per_ray}}}};
 }
 
 nlohmann::json to_json(const std::vector<RayTypeStats>& sets) {

@@ -22,6 +22,10 @@ void add_ray_options(CLI::App& cmd, RayArgs& a) {
   output_path(
       cmd, cmd.add_option("--save-rays", a.save_rays, "save the generated ray sets to this file"));
   cmd.add_flag("--no-embree-check", a.no_embree, "skip the cross-check with Embree's intersector");
+  cmd.add_option("--timed", a.timed,
+                 "also time the sets with the timing kernel: the median of this many runs, on one "
+                 "thread and on all (docs/traversal.md)")
+      ->check(CLI::Range(1, 1000));
 }
 
 bool wants_rays(const RayArgs& a) {

@@ -17,10 +17,12 @@ struct RayArgs {
   std::string ray_file;  // --ray-file: read the sets from here instead of generating them
   std::string save_rays;
   bool no_embree = false;
+  int timed = 0;  // --timed R: median of R runs of the timing kernel; 0: not timed
   RayOptions options;
 };
 
-// --rays --camera --camera-file --ray-file --save-rays --no-embree-check (the seed is --seed).
+// --rays --camera --camera-file --ray-file --save-rays --no-embree-check --timed (the seed is
+// --seed).
 void add_ray_options(CLI::App& cmd, RayArgs& args);
 bool wants_rays(const RayArgs& args);
 

@@ -21,6 +21,13 @@ void print_ray_stats(const std::vector<RayTypeStats>& sets) {
         s.mean_inner, s.mean_leaves, s.mean_tris, s.lcv, agree, s.mrays_per_second,
         s.embree_mrays_per_second);
   }
+  if (sets.empty() || sets.front().timed_repeats == 0) return;
+  fmt::print("\ntiming kernel, median of {} runs:\n\n", sets.front().timed_repeats);
+  fmt::print("| rays | ns/ray, 1 thread | ns/ray, {} threads |\n|---|---:|---:|\n",
+             sets.front().timed_threads);
+  for (const RayTypeStats& s : sets)
+    fmt::print("| {} | {:.1f} | {:.1f} |\n", to_string(s.kind), s.timed_ns_per_ray_1t,
+               s.timed_ns_per_ray);
 }
 
 }  // namespace epobvh::cli

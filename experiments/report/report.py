@@ -157,7 +157,8 @@ def tree_table(results, scene):
 
 def fit_table(fits):
     header = ["scene", "rays", "trees", "α", "k", "R²", "r(m, SAH)", "r(m, EPO)",
-              "r(m, p)", "ρ(m, p)", "LOO rel. err.", "α with c0", "c0", "ΔAICc"]
+              "r(m, p)", "ρ(m, p)", "LOO rel. err.", "α with c0", "c0", "ΔAICc",
+              "α (time)", "R² (time)"]
     rows = []
     for _, f in fits.iterrows():
         if pd.isna(f.get("alpha")):
@@ -170,6 +171,7 @@ def fit_table(fits):
             fmt(f["spearman_p"]), fmt(f.get("loo_mean_relative_error")),
             pm(f.get("intercept_alpha"), f.get("intercept_alpha_se")),
             pm(f.get("intercept_c0"), f.get("intercept_c0_se"), 2), fmt(f.get("delta_aicc"), 2),
+            pm(f.get("time_alpha"), f.get("time_alpha_se")), fmt(f.get("time_r2")),
         ])
     return header, rows, ["l", "l"] + ["r"] * (len(header) - 2)
 

@@ -47,9 +47,10 @@ std::string cell_key(const ExperimentConfig& config, const SceneEntry& scene,
                              : "none";
   return fmt::format(
       "format={}|scene:name={};spec={};keep_degenerate={};{};camera={}|tree:{};label={}|rays:{}|"
-      "cost:ct={};ci={}|heatmap:{}",
+      "cost:ct={};ci={}|heatmap:{}|timing:repeats={}",
       cell_format_version, scene.name, scene.spec, scene.load.keep_degenerate, content,
-      scene.camera, tree.canonical(), tree.label, rays, config.cost.c_t, config.cost.c_i, heatmap);
+      scene.camera, tree.canonical(), tree.label, rays, config.cost.c_t, config.cost.c_i, heatmap,
+      config.timing_repeats);
 }
 
 SceneFingerprints::SceneFingerprints(std::string out_dir) : dir_(std::move(out_dir) + "/scenes") {

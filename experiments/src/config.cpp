@@ -355,6 +355,15 @@ HeatmapConfig read_heatmap(const std::string& file, const toml::table& t,
   return h;
 }
 
+int read_timing(const std::string& file, const toml::table& t) {
+  Reader r(file, t, "[timing]");
+  r.only({"repeats"});
+  const double repeats = r.number("repeats", 3, true);
+  if (repeats < 0 || repeats > 100)
+    r.fail(r.get("repeats"), "repeats", "must be in [0, 100] (0: no timing)");
+  return int(repeats);
+}
+
 }  // namespace
 
 std::string TreeSpec::canonical() const {
@@ -417,7 +426,7 @@ ExperimentConfig parse_config_text(std::string_view text, const std::string& fil
                                  e.source().begin.column, e.description()));
   }
   const Reader top(file, root, "");
-  top.only({"experiment", "costs", "scene", "rays", "builder", "heatmap"});
+  top.only({"experiment", "costs", "scene", "rays", "builder", "heatmap", "timing"});
 
   ExperimentConfig c;
   c.file = file;
@@ -468,6 +477,7 @@ ExperimentConfig parse_config_text(std::string_view text, const std::string& fil
   }
 
   if (const toml::table* t = subtable(top, "heatmap")) c.heatmap = read_heatmap(file, *t, c.trees);
+  if (const toml::table* t = subtable(top, "timing")) c.timing_repeats = read_timing(file, *t);
   return c;
 }
 

@@ -1,7 +1,7 @@
 // The adapter between the experiment runner and the metric libraries: the only file that knows
 // their API. Per scene it generates the rays once (or reloads them) and traces them once with
 // Embree's intersector; per tree it computes SAH, exact EPO and the counting traversal of every
-// set, whose hits are compared with the stored Embree hits.
+// set, whose hits are compared with the stored Embree hits, and the timing kernel's time per ray.
 
 #include "epobvh/experiments/measure.h"
 
@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/camera.h"
@@ -17,6 +19,7 @@
 #include "epobvh/metrics/epo.h"
 #include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/rays.h"
+#include "epobvh/metrics/timed_trace.h"
 #include "epobvh/metrics/trace.h"
 
 namespace epobvh {
@@ -90,6 +93,19 @@ std::vector<RaySet> make_rays(const Scene& scene, const std::vector<RaySetEntry>
   return std::move(f.sets);
 }
 
+// The timing kernel on one set; its hits must be the counting kernel's.
+void time_set(const FastTraverser& fast, const RaySet& rays, int repeats, const TraceCounts& counts,
+              RaySetMeasurement& r) {
+  const TraceTiming timed = time_trace(fast, rays, repeats);
+  if (first_disagreement(timed, counts) != rays.rays.size())
+    throw std::logic_error(
+        fmt::format("the timing kernel's hits on the {} rays differ from the "
+                    "counting kernel's",
+                    r.set.type));
+  r.time_per_ray_1t = timed.ns_per_ray_1t * 1e-9;
+  r.time_per_ray = timed.ns_per_ray * 1e-9;
+}
+
 }  // namespace
 
 const std::vector<std::string>& ray_set_types() {
@@ -103,6 +119,7 @@ struct SceneBench::Impl {
   std::vector<RaySetEntry> entries;
   CostConstants cost;
   std::string camera;
+  int timing_repeats = 0;
   std::vector<RaySet> rays;
   std::vector<EmbreeReference::Result> embree;  // Embree's answers per set, traced once
   double prepare_seconds = 0;
@@ -110,7 +127,7 @@ struct SceneBench::Impl {
 };
 
 SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
-                       const std::string& camera, const std::string& ray_dir)
+                       const std::string& camera, const std::string& ray_dir, int timing_repeats)
     : impl_(std::make_unique<Impl>()) {
   const auto start = Clock::now();
   Impl& b = *impl_;
@@ -118,6 +135,7 @@ SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const 
   b.entries = rays;
   b.cost = cost;
   b.camera = camera;
+  b.timing_repeats = timing_repeats;
   b.rays = make_rays(b.scene, rays, camera, ray_dir, b.notes);
   const EmbreeReference embree(b.scene.triangles);
   for (const RaySet& set : b.rays) b.embree.push_back(embree.trace(set));
@@ -142,6 +160,8 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
   m.epo_seconds = since(epo_start);
 
   const Traverser tree(bvh, b.scene.triangles);
+  std::optional<FastTraverser> fast;
+  if (b.timing_repeats > 0) fast.emplace(bvh, b.scene.triangles);
   for (std::size_t i = 0; i < b.rays.size(); ++i) {
     const TraceCounts counts = trace(tree, b.rays[i]);
     const RayTypeStats s = ray_stats(b.rays[i], counts, b.cost);
@@ -156,6 +176,7 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
     r.hit_rate = s.rays ? double(s.hits) / double(s.rays) : 0;
     r.embree_agreement = agreement(b.rays[i], counts, b.embree[i]);
     r.trace_seconds = counts.seconds;
+    if (fast) time_set(*fast, b.rays[i], b.timing_repeats, counts, r);
     m.rays.push_back(r);
   }
   return m;

@@ -180,7 +180,7 @@ CellSummary run_cell(const std::string& out_dir, const std::string& id, const Ru
       fingerprint_content(fingerprint(scene.triangles)) != p.contents[i / trees])
     throw scene_changed(entry, p.config.file, out_dir);
   const SceneBench bench(std::move(scene), p.config.rays, p.config.cost, entry.camera,
-                         steps::ray_dir(out_dir, p.config, entry));
+                         steps::ray_dir(out_dir, p.config, entry), p.config.timing_repeats);
   for (const std::string& n : bench.notes())
     if (options.progress) fmt::print(options.progress, "{}: {}\n", entry.name, n);
   store.store(key, steps::compute_cell(p.config, entry, tree, bench, out_dir, options.threads));

@@ -23,12 +23,30 @@ nlohmann::ordered_json number(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
 }
 
+// The fit of the same trees to the timing kernel's time per ray (in ns), beside the counts' fit:
+// its columns are empty when the rows were not timed.
+void add_time_fit(nlohmann::ordered_json& g, const std::vector<FitRow>& timed) {
+  try {
+    const ModelFit p = fit_model(timed, false);
+    g["time_alpha"] = number(p.alpha);
+    g["time_alpha_se"] = number(p.alpha_se);
+    g["time_k"] = number(p.k);
+    g["time_r2"] = number(p.r2);
+    g["time_pearson_p"] = number(p.predictor.pearson);
+    g["time_loo_mean_relative_error"] = number(p.loo_mean_relative_error);
+  } catch (const InputError& e) {
+    g["time_note"] = e.what();
+  }
+}
+
 nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays,
-                               const std::vector<FitRow>& population) {
+                               const std::vector<FitRow>& population,
+                               const std::vector<FitRow>& timed) {
   nlohmann::ordered_json g;
   g["scene"] = scene;
   g["rays"] = rays;
   g["trees"] = population.size();
+  if (timed.size() == population.size()) add_time_fit(g, timed);
   FitResult f;
   try {
     f = fit_alpha(population);
@@ -92,7 +110,14 @@ const std::vector<std::string>& fit_columns() {
                                              "intercept_c0_se",
                                              "delta_aicc",
                                              "intercept_preferred",
-                                             "note"};
+                                             "note",
+                                             "time_alpha",
+                                             "time_alpha_se",
+                                             "time_k",
+                                             "time_r2",
+                                             "time_pearson_p",
+                                             "time_loo_mean_relative_error",
+                                             "time_note"};
   return c;
 }
 
@@ -130,7 +155,7 @@ constexpr const char* install_hint =
 
 nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
   std::vector<std::pair<std::string, std::string>> groups;
-  std::map<std::pair<std::string, std::string>, std::vector<FitRow>> populations;
+  std::map<std::pair<std::string, std::string>, std::vector<FitRow>> populations, timed;
   for (const auto& r : rows) {
     const auto key =
         std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
@@ -141,10 +166,16 @@ nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
     f.epo = r.at("epo").get<double>();
     f.m = r.at("m_mean").get<double>();
     f.label = r.at("tree").get<std::string>();
+    const auto time = r.find("time_per_ray_1t_s");
+    if (time != r.end() && time->is_number()) {
+      FitRow t = f;
+      t.m = time->get<double>() * 1e9;
+      timed[key].push_back(std::move(t));
+    }
     it->second.push_back(std::move(f));
   }
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const auto& g : groups) out.push_back(fit_row(g.first, g.second, populations[g]));
+  for (const auto& g : groups) out.push_back(fit_row(g.first, g.second, populations[g], timed[g]));
   return out;
 }
 

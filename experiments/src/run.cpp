@@ -36,7 +36,8 @@ void run_scene(steps::Matrix& m, std::size_t s, const SceneFingerprints& fingerp
     summary.skipped = summary.skipped + was - m.find_missing(s);
   }
   const SceneBench bench(std::move(scene), config.rays, config.cost, entry.camera,
-                         options.save_rays ? steps::ray_dir(out_dir, config, entry) : "");
+                         options.save_rays ? steps::ray_dir(out_dir, config, entry) : "",
+                         config.timing_repeats);
   progress.note(fmt::format(
       "{}: {} triangles, loaded in {:.2f} s, rays and Embree's hits in {:.2f} s", entry.name,
       bench.scene().triangles.size(), load_seconds, bench.prepare_seconds()));

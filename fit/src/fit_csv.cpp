@@ -73,17 +73,33 @@ struct Columns {
   }
 };
 
-Columns read_header(const std::vector<std::string>& fields, const std::string& path) {
+// The column of m and the factor that turns it into the fit's unit.
+struct Target {
+  const char* column;
+  double scale;
+  const char* hint;  // for a missing or empty column
+};
+
+Target target_of(FitTarget t) {
+  if (t == FitTarget::time)
+    return {"time_per_ray_1t_s", 1e9,
+            " (the time of the timing kernel: run the experiment with [timing] repeats > 0)"};
+  return {"m_mean", 1, ""};
+}
+
+Columns read_header(const std::vector<std::string>& fields, const std::string& path,
+                    const Target& target) {
   Columns c;
   c.count = fields.size();
   for (std::size_t i = 0; i < fields.size(); ++i)
     if (!c.index.emplace(fields[i], i).second)
       throw InputError(
           fmt::format("{}:1, column {}: duplicate column name '{}'", path, i + 1, fields[i]));
-  for (const char* required : {"scene", "rays", "sah", "epo", "m_mean"})
+  for (const char* required : {"scene", "rays", "sah", "epo", target.column})
     if (!c.find(required))
-      throw InputError(fmt::format(
-          "{}:1: missing column '{}' (needs scene, rays, sah, epo, m_mean)", path, required));
+      throw InputError(fmt::format("{}:1: missing column '{}' (needs scene, rays, sah, epo, {}){}",
+                                   path, required, target.column,
+                                   required == target.column ? target.hint : ""));
   return c;
 }
 
@@ -101,15 +117,18 @@ double number(const std::vector<std::string>& fields, std::size_t column, const 
 
 }  // namespace
 
-std::vector<FitGroup> read_fit_groups_csv(const std::string& path) {
+const char* to_string(FitTarget target) { return target == FitTarget::time ? "time" : "counts"; }
+
+std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit_target) {
+  const Target target = target_of(fit_target);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the fit input", path));
   std::string line;
   if (!std::getline(in, line)) throw InputError(fmt::format("{}: empty file, no header", path));
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  const Columns c = read_header(split_record(line, path + ":1"), path);
+  const Columns c = read_header(split_record(line, path + ":1"), path, target);
   const std::size_t scene_c = *c.find("scene"), rays_c = *c.find("rays"), sah_c = *c.find("sah"),
-                    epo_c = *c.find("epo"), m_c = *c.find("m_mean");
+                    epo_c = *c.find("epo"), m_c = *c.find(target.column);
   const std::optional<std::size_t> weight_c = c.find("weight"), tree_c = c.find("tree");
 
   std::vector<FitGroup> groups;
@@ -124,7 +143,10 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path) {
     FitRow r;
     r.sah = number(f, sah_c, "sah", where);
     r.epo = number(f, epo_c, "epo", where);
-    r.m = number(f, m_c, "m_mean", where);
+    if (f[m_c].empty() && *target.hint)
+      throw InputError(
+          fmt::format("{}, column {} ({}): empty{}", where, m_c + 1, target.column, target.hint));
+    r.m = number(f, m_c, target.column, where) * target.scale;
     if (weight_c) r.weight = number(f, *weight_c, "weight", where);
     r.label = tree_c ? f[*tree_c] : where;
     const auto [it, added] = group_of.try_emplace({f[scene_c], f[rays_c]}, groups.size());
@@ -136,8 +158,8 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path) {
 }
 
 std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
-                                      const std::string& rays) {
-  std::vector<FitGroup> groups = read_fit_groups_csv(path);
+                                      const std::string& rays, FitTarget target) {
+  std::vector<FitGroup> groups = read_fit_groups_csv(path, target);
   std::set<std::string> scenes, ray_types;
   for (FitGroup& g : groups) {
     if (g.scene == scene && g.rays == rays) return std::move(g.rows);

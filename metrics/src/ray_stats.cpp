@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "epobvh/core/parallel.h"
 #include "epobvh/metrics/embree_reference.h"
+#include "epobvh/metrics/timed_trace.h"
 
 namespace epobvh {
 
@@ -62,6 +64,22 @@ RayTypeStats ray_stats(const RaySet& rays, const TraceCounts& c, const CostConst
   return s;
 }
 
+namespace {
+
+void add_timing(RayTypeStats& s, const TraceTiming& timed, const TraceCounts& counted) {
+  const std::size_t bad = first_disagreement(timed, counted);
+  if (bad != counted.t.size())
+    throw std::logic_error(
+        fmt::format("the timing kernel's hit of {} ray {} differs from the counting kernel's",
+                    to_string(s.kind), bad));
+  s.timed_repeats = timed.repeats;
+  s.timed_threads = timed.threads;
+  s.timed_ns_per_ray_1t = timed.ns_per_ray_1t;
+  s.timed_ns_per_ray = timed.ns_per_ray;
+}
+
+}  // namespace
+
 TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
                               const std::vector<RaySet>& sets, const TraceOptions& options) {
   ThreadLimit limit(options.threads);
@@ -71,6 +89,8 @@ TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& trian
   const Traverser tree(bvh, triangles);
   std::optional<EmbreeReference> embree;
   if (options.check_embree) embree.emplace(triangles);
+  std::optional<FastTraverser> fast;
+  if (options.timing_repeats > 0) fast.emplace(bvh, triangles);
   TraceReport report;
   for (const RaySet& set : sets) {
     report.counts.push_back(trace(tree, set));
@@ -83,6 +103,7 @@ TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& trian
       s.embree_mrays_per_second =
           ref.seconds > 0 ? double(set.rays.size()) / ref.seconds * 1e-6 : 0;
     }
+    if (fast) add_timing(s, time_trace(*fast, set, options.timing_repeats), report.counts.back());
     report.sets.push_back(s);
   }
   return report;

@@ -58,6 +58,44 @@ TEST(CliExperiment, ReRunKeepsEveryCellAndFitMatchesTheLibrary) {
   EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["alpha"].get<double>(), want.proportional.alpha);
   EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["k"].get<double>(), want.proportional.k);
   EXPECT_EQ(j[0]["fit"]["proportional"]["iterations"], want.proportional.iterations);
+
+  // The same trees fitted to the timing kernel's time per ray, which the run recorded by default.
+  const std::string time_json = dir.file("fit_time.json");
+  const CliResult timed =
+      run_cli(dir, {"fit", csv, "--rays", "diffuse", "--cost", "time", "--json", time_json});
+  ASSERT_EQ(timed.status, 0) << describe(timed);
+  const nlohmann::json t = read_json(time_json);
+  EXPECT_EQ(t[0]["cost"], "time");
+  const std::vector<FitRow> rows =
+      read_fit_rows_csv(csv, j[0]["scene"], "diffuse", FitTarget::time);
+  const std::vector<FitRow> counted = read_fit_rows_csv(csv, j[0]["scene"], "diffuse");
+  ASSERT_EQ(rows.size(), counted.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].sah, counted[i].sah);
+    EXPECT_GT(rows[i].m, 1.0) << "ns per ray";
+  }
+  EXPECT_DOUBLE_EQ(t[0]["fit"]["proportional"]["alpha"].get<double>(),
+                   fit_alpha(rows).proportional.alpha);
+  const CliResult bogus = run_cli(dir, {"fit", csv, "--cost", "cycles"});
+  EXPECT_EQ(bogus.status, 2) << describe(bogus);
+  EXPECT_NE(bogus.err.find("--cost cycles: must be counts or time"), std::string::npos)
+      << bogus.err;
+}
+
+TEST(CliExperiment, WithoutTimingTheTimeFitSaysWhy) {
+  TempDir dir;
+  const std::string config = dir.file("untimed.toml"), out = dir.file("out");
+  std::ofstream(config) << kConfig << "\n[timing]\nrepeats = 0\n";
+  ASSERT_EQ(run_cli(dir, {"experiment", "run", config, "--out", out}).status, 0);
+  const CliResult counts = run_cli(dir, {"fit", out + "/results.csv"});
+  EXPECT_EQ(counts.status, 0) << describe(counts);
+  const CliResult time = run_cli(dir, {"fit", out + "/results.csv", "--cost", "time"});
+  EXPECT_EQ(time.status, 2) << describe(time);
+  EXPECT_NE(time.err.find("results.csv:2, column "), std::string::npos) << time.err;
+  EXPECT_NE(time.err.find("(time_per_ray_1t_s): empty (the time of the timing kernel: run the "
+                          "experiment with [timing] repeats > 0)"),
+            std::string::npos)
+      << time.err;
 }
 
 TEST(CliExperiment, BadConfigAndMissingRowsAreNamed) {

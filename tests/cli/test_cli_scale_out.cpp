@@ -69,8 +69,12 @@ std::vector<std::string> without_times(const std::string& csv) {
 }
 
 nlohmann::json without_times(nlohmann::json rows) {
-  for (auto& r : rows)
-    for (const char* c : {"build_s", "epo_s", "trace_s"}) r.erase(c);
+  for (auto& r : rows) {
+    nlohmann::json kept;
+    for (const auto& [key, value] : r.items())
+      if (!(key.size() > 2 && key.ends_with("_s"))) kept[key] = value;
+    r = kept;
+  }
   return rows;
 }
 

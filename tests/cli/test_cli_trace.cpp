@@ -48,6 +48,30 @@ TEST(CliTrace, HeatmapOfTwoTreesIsAPngOfTheLayoutsSize) {
   }
 }
 
+TEST(CliTrace, TimedReportsTheTimingKernelBesideTheCounts) {
+  TempDir dir;
+  const std::string json = dir.file("t.json");
+  const CliResult r = run_cli(dir, {"trace", kRoom, "--builder", "sah", "--rays",
+                                    "diffuse:2000,ao:2000", "--timed", "3", "--json", json});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(r.out.find("timing kernel, median of 3 runs"), std::string::npos) << r.out;
+  const nlohmann::json sets = read_json(json)["trees"][0]["rays"];
+  ASSERT_EQ(sets.size(), 2u);
+  for (const auto& s : sets) {
+    EXPECT_EQ(s["timed"]["repeats"], 3);
+    EXPECT_GT(s["timed"]["ns_per_ray_1t"].get<double>(), 0);
+    EXPECT_GT(s["timed"]["ns_per_ray"].get<double>(), 0);
+  }
+  const CliResult untimed =
+      run_cli(dir, {"trace", kRoom, "--builder", "sah", "--rays", "ao:100", "--json", json});
+  ASSERT_EQ(untimed.status, 0) << describe(untimed);
+  EXPECT_TRUE(read_json(json)["trees"][0]["rays"][0]["timed"].is_null());
+  const CliResult zero =
+      run_cli(dir, {"trace", kRoom, "--builder", "sah", "--rays", "ao:100", "--timed", "0"});
+  EXPECT_NE(zero.status, 0);
+  EXPECT_NE(zero.err.find("--timed"), std::string::npos) << zero.err;
+}
+
 TEST(CliTrace, HeatmapWithoutPrimaryRaysIsRejected) {
   TempDir dir;
   const CliResult r = run_cli(dir, {"trace", kRoom, "--builder", "sah", "--rays", "diffuse:100",

@@ -201,11 +201,25 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"an option without effect on any tree of the grid",
                 scene + rays + "[[builder]]\nname = \"epo\"\nspatial_price = [1.0, 2.0]\n", 8,
                 "spatial_price"},
+        BadCase{"negative timing repeats", "[timing]\nrepeats = -1\n" + scene + rays + sah, 2,
+                "repeats"},
+        BadCase{"fractional timing repeats", "[timing]\nrepeats = 2.5\n" + scene + rays + sah, 2,
+                "repeats"},
+        BadCase{"unknown timing key", "[timing]\nruns = 3\n" + scene + rays + sah, 2, "runs"},
         BadCase{"heat map of an unknown tree",
                 scene + rays + sah + "[heatmap]\ntrees = [\"sweep\"]\n", 9, "trees"}));
 
 // 2^53 + 1 is the first integer a double cannot hold: a seed read through a double would
 // silently become 2^53.
+TEST(ExperimentConfig, TimingRepeats) {
+  const std::string base =
+      "[[scene]]\nspec = \"builtin:room\"\n[[rays]]\ntype = \"ao\"\n"
+      "count = 5\n[[builder]]\nname = \"sah\"\n";
+  EXPECT_EQ(parse_config_text(base, "a.toml").timing_repeats, 3);
+  EXPECT_EQ(parse_config_text(base + "[timing]\nrepeats = 7\n", "a.toml").timing_repeats, 7);
+  EXPECT_EQ(parse_config_text(base + "[timing]\nrepeats = 0\n", "a.toml").timing_repeats, 0);
+}
+
 TEST(ExperimentConfig, RaySeedsAreExactIntegers) {
   const std::string text = std::string("[[scene]]\nspec = \"builtin:room\"\n") +
                            "[[rays]]\ntype = \"ao\"\ncount = 5\nseed = 9007199254740993\n" +

@@ -59,6 +59,29 @@ TEST(FitCsv, WeightsAndLineLabels) {
   EXPECT_EQ(rows[0].label, path + ":2");
 }
 
+TEST(FitCsv, TheTimeTargetReadsTheTimingColumnInNanoseconds) {
+  test::TempDir dir;
+  const std::string path = write(dir,
+                                 "scene,rays,sah,epo,m_mean,time_per_ray_1t_s\n"
+                                 "room,diffuse,10,2,30,2.5e-7\nroom,diffuse,11,3,31,4e-7\n");
+  const std::vector<FitRow> rows = read_fit_rows_csv(path, "room", "diffuse", FitTarget::time);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[0].m, 250);
+  EXPECT_DOUBLE_EQ(rows[1].m, 400);
+  EXPECT_EQ(rows[1].sah, 11);
+  EXPECT_EQ(read_fit_rows_csv(path, "room", "diffuse")[1].m, 31);
+
+  const std::string old = write(dir, "scene,rays,sah,epo,m_mean\nroom,diffuse,1,2,3\n");
+  try {
+    read_fit_rows_csv(old, "room", "diffuse", FitTarget::time);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":1: missing column 'time_per_ray_1t_s'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FitCsv, MissingColumn) {
   test::TempDir dir;
   const std::string path = write(dir, "scene,rays,sah,m_mean\nroom,diffuse,1,3\n");

@@ -13,7 +13,7 @@
 namespace epobvh {
 
 // Bumped whenever what a cell holds or how it is measured changes: old cells are then recomputed.
-inline constexpr int cell_format_version = 2;
+inline constexpr int cell_format_version = 3;
 
 // What a scene holds, for the cell keys: "builtin" for a built-in scene (its spec says it all),
 // else "fingerprint=<16 hex>" of fingerprint() of the triangles as loaded.

@@ -62,6 +62,9 @@ struct ExperimentConfig {
   std::vector<RaySetEntry> rays;
   std::vector<TreeSpec> trees;  // the expanded grids in config order, duplicates removed
   HeatmapConfig heatmap;
+  // [timing] repeats: every ray set is also timed with the timing kernel, the median of this
+  // many runs on one thread and on all (timed_trace.h); 0: not timed.
+  int timing_repeats = 3;
   // "FILE:LINE: ...: warning text": options that cancel each other, trees left out as duplicates.
   std::vector<std::string> warnings;
 };

@@ -5,6 +5,7 @@
 // runner only sees the structs below.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ struct RaySetMeasurement {
   double hit_rate = 0;          // fraction of rays that hit a triangle
   double embree_agreement = 0;  // fraction of rays whose hit agrees with Embree's intersector
   double trace_seconds = 0;
+  // The timing kernel's trace time per ray (median of the config's repeats), on one thread and
+  // on all; NaN when not timed.
+  double time_per_ray_1t = std::numeric_limits<double>::quiet_NaN();
+  double time_per_ray = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct TreeMeasurement {
@@ -51,8 +56,9 @@ class SceneBench {
  public:
   // `camera` (parse_camera() syntax, "" for default_camera()) aims the primary rays and the heat
   // maps. `ray_dir`, when not empty, is where the generated rays are saved and reloaded from.
+  // `timing_repeats` > 0 also times every set with the timing kernel.
   SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
-             const std::string& camera, const std::string& ray_dir);
+             const std::string& camera, const std::string& ray_dir, int timing_repeats = 0);
   ~SceneBench();
   SceneBench(const SceneBench&) = delete;
   SceneBench& operator=(const SceneBench&) = delete;

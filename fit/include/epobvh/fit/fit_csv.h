@@ -9,6 +9,12 @@
 
 namespace epobvh {
 
+// The measured cost m a fit explains: the counting kernel's m_mean (c_t inner + c_i tris per
+// ray), or the timing kernel's trace time per ray on one thread (column time_per_ray_1t_s, read
+// in nanoseconds so that k is of order one), what Aila et al. fitted to.
+enum class FitTarget { counts, time };
+const char* to_string(FitTarget target);
+
 // The rows of one (scene, ray type) pair: the population one fit is made from.
 struct FitGroup {
   std::string scene, rays;
@@ -17,12 +23,14 @@ struct FitGroup {
 
 // Every row, grouped by (scene, rays) in the order the groups first appear. Throws InputError
 // naming the file, the line and the column of the first problem.
-std::vector<FitGroup> read_fit_groups_csv(const std::string& path);
+std::vector<FitGroup> read_fit_groups_csv(const std::string& path,
+                                          FitTarget target = FitTarget::counts);
 
 // The rows whose `scene` and `rays` columns equal the given values, in file order. Throws
 // InputError naming the file, the line and the column of the first problem, and when no row
 // matches (listing the scenes and ray types present).
 std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
-                                      const std::string& rays);
+                                      const std::string& rays,
+                                      FitTarget target = FitTarget::counts);
 
 }  // namespace epobvh

@@ -28,6 +28,9 @@ struct RayTypeStats {
   double trace_seconds = 0, mrays_per_second = 0;  // our counting kernel
   double embree_seconds = 0,
          embree_mrays_per_second = 0;  // rtcIntersect1/rtcOccluded1; 0 if not run
+  // The timing kernel (timed_trace.h): medians of `timed_repeats` runs; 0 repeats: not timed.
+  int timed_repeats = 0, timed_threads = 0;
+  double timed_ns_per_ray_1t = 0, timed_ns_per_ray = 0;
 };
 
 // Statistics of one traced set (deterministic: the sums run in ray order).
@@ -37,6 +40,9 @@ struct TraceOptions {
   CostConstants cost;
   int threads = 0;  // 0: all cores; the counts are identical for every value
   bool check_embree = true;
+  // Also time every set with the timing kernel, median of this many runs (0: not timed); its
+  // hits must equal the counting kernel's.
+  int timing_repeats = 0;
 };
 
 struct TraceReport {
@@ -44,7 +50,8 @@ struct TraceReport {
   std::vector<TraceCounts> counts;  // per set, per ray (e.g. for heat maps)
 };
 
-// Traces every set with the counting kernel and, if asked, with Embree on the same rays.
+// Traces every set with the counting kernel and, if asked, with Embree on the same rays and with
+// the timing kernel. Throws std::logic_error if the timing kernel's hits differ (a bug).
 TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
                               const std::vector<RaySet>& sets, const TraceOptions& options);
 

@@ -9,6 +9,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/fit/fit.h"
 #include "epobvh/fit/fit_csv.h"
+#include "epobvh/fit/populations.h"
 #include "json.h"
 
 namespace epobvh::cli {
@@ -20,6 +21,13 @@ nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlo
 
 nlohmann::json to_json(const Correlation& c) {
   return {{"pearson", num(c.pearson)}, {"spearman", num(c.spearman)}};
+}
+
+nlohmann::json terms_json(const ModelFit& m) {
+  nlohmann::json t = nlohmann::json::object();
+  for (std::size_t j = 0; j < m.terms.size(); ++j)
+    t[m.term_names[j]] = {{"b", num(m.terms[j])}, {"b_se", num(m.terms_se[j])}};
+  return t;
 }
 
 nlohmann::json to_json(const ModelFit& m) {
@@ -44,7 +52,8 @@ nlohmann::json to_json(const ModelFit& m) {
            {{"rmse", num(m.loo_rmse)},
             {"mean_relative_error", num(m.loo_mean_relative_error)},
             {"note", m.loo_note}}},
-          {"iterations", m.iterations}};
+          {"iterations", m.iterations},
+          {"terms", terms_json(m)}};
 }
 
 nlohmann::json to_json(const FitResult& f) {
@@ -79,7 +88,8 @@ FitTarget parse_cost(const std::string& s) {
 
 void add_fit_command(CLI::App& app) {
   struct Args {
-    std::string csv, scene, rays, loss = "none", cost = "counts", json;
+    std::string csv, scene, rays, loss = "none", cost = "counts", population = "all", json;
+    std::vector<std::string> terms;
     double loss_scale = 0;
     bool no_intercept = false;
   };
@@ -94,6 +104,14 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--cost", args->cost,
                   "the measured cost m to fit: counts (m_mean, c_t inner + c_i tris per ray) or "
                   "time (the timing kernel's ns per ray on one thread)")
+      ->capture_default_str();
+  cmd->add_option("--terms", args->terms,
+                  "extra terms of the model, m = k p + sum b_j x_j: results columns, e.g. "
+                  "lcv,m_oracle (docs/fit.md)")
+      ->delimiter(',');
+  cmd->add_option("--population", args->population,
+                  "the trees of each group to fit: all, similar-sah (SAH within 5% of the "
+                  "group's best), object-splits or spatial-splits")
       ->capture_default_str();
   static const BuildOption loss_scale{
       .key = "loss_scale",
@@ -110,23 +128,30 @@ void add_fit_command(CLI::App& app) {
     o.loss = parse_loss(args->loss);
     o.loss_scale = args->loss_scale;
     o.with_intercept = !args->no_intercept;
+    o.terms = args->terms;
+    const Population population = parse_population(args->population);
     nlohmann::json fits = nlohmann::json::array();
     std::size_t fitted = 0;
     std::set<std::string> scenes, ray_types;  // present, for the message when none is selected
     std::vector<std::string> failed;
-    for (const FitGroup& g : read_fit_groups_csv(args->csv, parse_cost(args->cost))) {
+    for (FitGroup& g : read_fit_groups_csv(args->csv, parse_cost(args->cost), args->terms)) {
       scenes.insert(g.scene);
       ray_types.insert(g.rays);
       if ((!args->scene.empty() && g.scene != args->scene) ||
           (!args->rays.empty() && g.rays != args->rays))
         continue;
       ++fitted;
-      fmt::print("## {} / {} ({} trees)\n", g.scene, g.rays, g.rows.size());
+      g.rows = select_population(g.rows, population);
+      fmt::print("## {} / {} ({} trees, population {})\n", g.scene, g.rays, g.rows.size(),
+                 args->population);
       try {
         const FitResult f = fit_alpha(g.rows, o);
         fmt::print("{}\n", fit_report_text(f));
-        fits.push_back(
-            {{"scene", g.scene}, {"rays", g.rays}, {"cost", args->cost}, {"fit", to_json(f)}});
+        fits.push_back({{"scene", g.scene},
+                        {"rays", g.rays},
+                        {"cost", args->cost},
+                        {"population", args->population},
+                        {"fit", to_json(f)}});
       } catch (const InputError& e) {
         // One population that cannot be fitted does not hide the others' fits.
         fmt::print("cannot fit: {}\n\n", e.what());

@@ -109,10 +109,14 @@ def slug(s):
 # ---------------------------------------------------------------------------------------------
 
 
+def read_optional_csv(results_dir, name):
+    path = os.path.join(results_dir, name)
+    return pd.read_csv(path) if os.path.exists(path) else pd.DataFrame()
+
+
 def load(results_dir):
     results = pd.read_csv(os.path.join(results_dir, "results.csv"))
-    fit_path = os.path.join(results_dir, "fit.csv")
-    fits = pd.read_csv(fit_path) if os.path.exists(fit_path) else pd.DataFrame()
+    fits = read_optional_csv(results_dir, "fit.csv")
     with open(os.path.join(results_dir, "run.json")) as f:
         run = json.load(f)
     return results, fits, run
@@ -153,6 +157,28 @@ def tree_table(results, scene):
         row += [fmt(first["build_s"] * 1e3, 1), fmt(first["epo_s"] * 1e3, 1)]
         rows.append(row)
     return header, rows, ["l", "l"] + ["r"] * (len(header) - 2)
+
+
+def population_table(populations):
+    header = ["scene", "rays", "population", "trees", "α", "R²", "r(m, SAH)", "r(m, EPO)",
+              "r(m, p)", "LOO p", "LOO SAH", "p beats SAH"]
+    rows = []
+    for _, p in populations.iterrows():
+        beats = p.get("p_beats_sah")
+        verdict = "" if pd.isna(beats) else ("yes" if str(beats).lower() == "true" else "no")
+        rows.append([p["scene"], p["rays"], p["population"], str(int(p["trees"])),
+                     pm(p.get("alpha"), p.get("alpha_se")), fmt(p.get("r2")),
+                     fmt(p.get("pearson_sah")), fmt(p.get("pearson_epo")), fmt(p.get("pearson_p")),
+                     fmt(p.get("loo_p"), 4), fmt(p.get("loo_sah"), 4), verdict])
+    return header, rows, ["l", "l", "l"] + ["r"] * (len(header) - 3)
+
+
+def term_table(terms):
+    header = ["scene", "rays", "population", "term", "partial R²", "ΔAICc", "LOO", "b"]
+    rows = [[t["scene"], t["rays"], t["population"], t["term"], fmt(t.get("partial_r2")),
+             fmt(t.get("delta_aicc"), 1), fmt(t.get("loo"), 4), pm(t.get("b"), t.get("b_se"))]
+            for _, t in terms.iterrows()]
+    return header, rows, ["l", "l", "l", "l"] + ["r"] * (len(header) - 4)
 
 
 def fit_table(fits):
@@ -381,6 +407,27 @@ def main():
             md.append("\n" + "\n".join(notes) + "\n")
     if plot_alpha(fits, os.path.join(out, "plots", "alpha.png")):
         md.append("\n![alpha per scene and ray type](plots/alpha.png)\n")
+
+    populations = read_optional_csv(results_dir, "populations.csv")
+    if not populations.empty:
+        md.append("## Populations: does p predict m better than SAH alone?\n")
+        md.append(
+            "Per scene and ray type, four populations of the trees: all, those within 5% of the "
+            "best SAH (similar-sah: SAH cannot tell them apart, EPO has to), and the object-split "
+            "and spatial-split clusters (refs = or > triangles). α and R² of m ≈ k p, the "
+            "Pearson r of m with SAH, EPO and p, and the leave-one-out mean relative error of "
+            "m ≈ k p against m ≈ k SAH (α held at 0): p beats SAH when its error is lower.\n")
+        md.append(markdown_table(*population_table(populations)))
+    terms = read_optional_csv(results_dir, "terms.csv")
+    if not terms.empty:
+        md.append("\n## What explains the rest? Extra terms\n")
+        md.append(
+            "Each candidate term x added to m ≈ k p (m ≈ k p + b x) in each population: the share "
+            "of p's residual sum of squares it removes (partial R²), ΔAICc = AICc(k p) − "
+            "AICc(k p + b x) (above 2: worth its parameter) and the leave-one-out mean relative "
+            "error; `all` adds every term at once. The count terms are parts of m itself "
+            "(docs/fit.md), so they show where the rest of m sits rather than predict it.\n")
+        md.append(markdown_table(*term_table(terms)))
 
     heatmaps = run.get("heatmaps", [])
     for scene in scenes(results):

@@ -174,6 +174,11 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
     r.m_stddev = s.stddev_cost;
     r.lcv = s.lcv;
     r.hit_rate = s.rays ? double(s.hits) / double(s.rays) : 0;
+    r.leaves_per_hit_ray = s.mean_leaves_hit;
+    r.leaves_per_miss_ray = s.mean_leaves_miss;
+    r.tris_per_hit_ray = s.mean_tris_hit;
+    r.tris_per_miss_ray = s.mean_tris_miss;
+    r.m_oracle = oracle_cost(tree, b.rays[i], counts, b.cost);
     r.embree_agreement = agreement(b.rays[i], counts, b.embree[i]);
     r.trace_seconds = counts.seconds;
     if (fast) time_set(*fast, b.rays[i], b.timing_repeats, counts, r);

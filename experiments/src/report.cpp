@@ -13,6 +13,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/results.h"
 #include "epobvh/fit/fit.h"
+#include "epobvh/fit/populations.h"
 
 namespace epobvh {
 
@@ -121,6 +122,101 @@ const std::vector<std::string>& fit_columns() {
   return c;
 }
 
+// The candidate extra terms: results columns that may explain what p leaves unexplained.
+const std::vector<std::string>& candidate_terms() {
+  static const std::vector<std::string> t = {"lcv",
+                                             "leaves_per_hit_ray",
+                                             "leaves_per_miss_ray",
+                                             "tris_per_hit_ray",
+                                             "tris_per_miss_ray",
+                                             "m_oracle"};
+  return t;
+}
+
+const std::vector<std::string>& population_columns() {
+  static const std::vector<std::string> c = {
+      "scene",       "rays",        "population", "trees", "alpha",   "alpha_se",    "r2",
+      "pearson_sah", "pearson_epo", "pearson_p",  "loo_p", "loo_sah", "p_beats_sah", "note"};
+  return c;
+}
+
+const std::vector<std::string>& term_columns() {
+  static const std::vector<std::string> c = {"scene", "rays",       "population", "trees",
+                                             "term",  "partial_r2", "delta_aicc", "loo",
+                                             "b",     "b_se",       "note"};
+  return c;
+}
+
+// A group's trees with every candidate term's value (NaN where the row has none).
+struct Group {
+  std::string scene, rays;
+  std::vector<FitRow> rows;
+};
+
+// The candidate terms that every row of `rows` has, and the rows with only those.
+std::vector<std::string> available_terms(std::vector<FitRow>& rows) {
+  std::vector<std::string> names;
+  std::vector<std::size_t> keep;
+  for (std::size_t j = 0; j < candidate_terms().size(); ++j) {
+    bool all = true;
+    for (const FitRow& r : rows) all = all && std::isfinite(r.terms[j]);
+    if (all) {
+      names.push_back(candidate_terms()[j]);
+      keep.push_back(j);
+    }
+  }
+  for (FitRow& r : rows) {
+    std::vector<double> t;
+    for (std::size_t j : keep) t.push_back(r.terms[j]);
+    r.terms = std::move(t);
+  }
+  return names;
+}
+
+void add_population(const Group& g, Population population, nlohmann::ordered_json& populations,
+                    nlohmann::ordered_json& terms) {
+  std::vector<FitRow> rows = select_population(g.rows, population);
+  nlohmann::ordered_json p = {{"scene", g.scene},
+                              {"rays", g.rays},
+                              {"population", to_string(population)},
+                              {"trees", rows.size()}};
+  const std::vector<std::string> names = available_terms(rows);
+  try {
+    const PredictorComparison c = compare_with_sah(rows);
+    p["alpha"] = number(c.p.alpha);
+    p["alpha_se"] = number(c.p.alpha_se);
+    p["r2"] = number(c.p.r2);
+    p["pearson_sah"] = number(c.sah_r.pearson);
+    p["pearson_epo"] = number(c.epo_r.pearson);
+    p["pearson_p"] = number(c.p.predictor.pearson);
+    p["loo_p"] = number(c.p.loo_mean_relative_error);
+    p["loo_sah"] = number(c.sah.loo_mean_relative_error);
+    p["p_beats_sah"] = c.p_beats_sah;
+    for (const TermGain& t : term_gains(rows, names)) {
+      nlohmann::ordered_json row = {{"scene", g.scene},
+                                    {"rays", g.rays},
+                                    {"population", p["population"]},
+                                    {"trees", rows.size()},
+                                    {"term", t.term}};
+      if (t.note.empty()) {
+        row["partial_r2"] = number(t.partial_r2);
+        row["delta_aicc"] = number(t.delta_aicc);
+        row["loo"] = number(t.fit.loo_mean_relative_error);
+        if (t.fit.terms.size() == 1) {
+          row["b"] = number(t.fit.terms[0]);
+          row["b_se"] = number(t.fit.terms_se[0]);
+        }
+      } else {
+        row["note"] = t.note;
+      }
+      terms.push_back(std::move(row));
+    }
+  } catch (const InputError& e) {
+    p["note"] = e.what();
+  }
+  populations.push_back(std::move(p));
+}
+
 // Runs argv[0] with the arguments (no shell, so paths need no quoting); returns the exit status.
 int run(const std::vector<std::string>& argv) {
   std::vector<char*> args;
@@ -179,6 +275,32 @@ nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
   return out;
 }
 
+PopulationTables population_tables(const nlohmann::ordered_json& rows) {
+  std::vector<Group> groups;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;
+  for (const auto& r : rows) {
+    const auto key =
+        std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
+    const auto [it, fresh] = index.try_emplace(key, groups.size());
+    if (fresh) groups.push_back({key.first, key.second, {}});
+    FitRow f;
+    f.sah = r.at("sah").get<double>();
+    f.epo = r.at("epo").get<double>();
+    f.m = r.at("m_mean").get<double>();
+    f.label = r.at("tree").get<std::string>();
+    f.split_references = r.at("refs").get<double>() > r.at("triangles").get<double>();
+    for (const std::string& t : candidate_terms()) {
+      const auto v = r.find(t);
+      f.terms.push_back(v != r.end() && v->is_number() ? v->get<double>() : fit_nan);
+    }
+    groups[it->second].rows.push_back(std::move(f));
+  }
+  PopulationTables t{nlohmann::ordered_json::array(), nlohmann::ordered_json::array()};
+  for (const Group& g : groups)
+    for (Population p : kPopulations) add_population(g, p, t.populations, t.terms);
+  return t;
+}
+
 std::string write_report(const std::string& dir, const ReportOptions& options) {
   const std::string results = dir + "/results.json";
   std::ifstream in(results, std::ios::binary);
@@ -191,6 +313,9 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   const nlohmann::ordered_json fits = fit_groups(rows);
   write_csv(dir + "/fit.csv", fit_columns(), fits);
   write_file_atomically(dir + "/fit.json", fits.dump(1) + "\n");
+  const PopulationTables populations = population_tables(rows);
+  write_csv(dir + "/populations.csv", population_columns(), populations.populations);
+  write_csv(dir + "/terms.csv", term_columns(), populations.terms);
 
   if (!std::filesystem::is_regular_file(options.python) ||
       run({options.python, "-c", "import matplotlib, pandas, numpy"}) != 0)

@@ -33,6 +33,11 @@ const std::vector<std::string>& result_columns() {
                        "m_stddev",
                        "lcv",
                        "hit_rate",
+                       "leaves_per_hit_ray",
+                       "leaves_per_miss_ray",
+                       "tris_per_hit_ray",
+                       "tris_per_miss_ray",
+                       "m_oracle",
                        "embree_agreement",
                        "build_s",
                        "epo_s",
@@ -88,6 +93,11 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["m_stddev"] = r.m_stddev;
     row["lcv"] = r.lcv;
     row["hit_rate"] = r.hit_rate;
+    row["leaves_per_hit_ray"] = finite_or_null(r.leaves_per_hit_ray);
+    row["leaves_per_miss_ray"] = finite_or_null(r.leaves_per_miss_ray);
+    row["tris_per_hit_ray"] = finite_or_null(r.tris_per_hit_ray);
+    row["tris_per_miss_ray"] = finite_or_null(r.tris_per_miss_ray);
+    row["m_oracle"] = r.m_oracle;
     row["embree_agreement"] = r.embree_agreement;
     row["build_s"] = build_seconds;
     row["epo_s"] = m.epo_seconds;

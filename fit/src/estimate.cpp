@@ -1,5 +1,5 @@
-// The Ceres estimate of m ≈ [c0 +] k * ((1 - alpha) * SAH + alpha * EPO) with k >= 0 and
-// 0 <= alpha <= 1 as parameter bounds.
+// The Ceres estimate of m ≈ [c0 +] k * ((1 - alpha) * SAH + alpha * EPO) [+ sum b_j x_j] with
+// k >= 0 and 0 <= alpha <= 1 as parameter bounds (alpha possibly held at a given value).
 
 #include "estimate.h"
 
@@ -17,64 +17,114 @@ namespace epobvh::fit_detail {
 namespace {
 
 // The solver works on SAH, EPO scaled by one common factor (alpha is invariant only under a
-// common scale) and m by another, so that k and the residuals are O(1) whatever the cost units.
+// common scale), m by another and each extra term by its own, so that k, the b_j and the
+// residuals are O(1) whatever the units.
 struct Scaled {
   std::vector<double> sah, epo, m, sqrt_w;
+  std::vector<std::vector<double>> terms;  // per row
   double s_x = 1, s_m = 1;
+  std::vector<double> s_t;  // per term
 };
 
 Scaled scaled(std::span<const FitRow> rows) {
   Scaled s;
+  const std::size_t terms = rows.front().terms.size();
   double xx = 0, mm = 0;
+  std::vector<double> tt(terms, 0.0);
   for (const FitRow& r : rows) {
     xx += r.sah * r.sah + r.epo * r.epo;
     mm += r.m * r.m;
+    for (std::size_t j = 0; j < terms; ++j) tt[j] += r.terms[j] * r.terms[j];
   }
   const double n = double(rows.size());
   s.s_x = std::sqrt(xx / (2 * n));
   s.s_m = std::sqrt(mm / n);
+  for (double t : tt) s.s_t.push_back(t > 0 ? std::sqrt(t / n) : 1.0);
   for (const FitRow& r : rows) {
     s.sah.push_back(r.sah / s.s_x);
     s.epo.push_back(r.epo / s.s_x);
     s.m.push_back(r.m / s.s_m);
     s.sqrt_w.push_back(std::sqrt(r.weight));
+    std::vector<double> x;
+    for (std::size_t j = 0; j < terms; ++j) x.push_back(r.terms[j] / s.s_t[j]);
+    s.terms.push_back(std::move(x));
   }
   return s;
 }
 
-struct Residual {
-  double sah, epo, m, sqrt_w;
-  template <typename T>
-  bool operator()(const T* k, const T* alpha, const T* c0, T* r) const {
-    r[0] = sqrt_w * (c0[0] + k[0] * ((1.0 - alpha[0]) * sah + alpha[0] * epo) - m);
+// sqrt(w) (c0 + k ((1 - alpha) SAH + alpha EPO) + sum b_j x_j - m) over the parameter blocks k,
+// alpha, c0 and, with terms, b. Analytic: the model is linear in all but the product k alpha.
+class Residual : public ceres::CostFunction {
+ public:
+  Residual(double sah, double epo, double m, double sqrt_w, std::vector<double> terms)
+      : sah_(sah), epo_(epo), m_(m), sqrt_w_(sqrt_w), x_(std::move(terms)) {
+    set_num_residuals(1);
+    *mutable_parameter_block_sizes() = {1, 1, 1};
+    if (!x_.empty()) mutable_parameter_block_sizes()->push_back(int(x_.size()));
+  }
+
+  bool Evaluate(double const* const* p, double* r, double** jacobian) const override {
+    const double k = p[0][0], alpha = p[1][0], c0 = p[2][0];
+    const double predictor = (1.0 - alpha) * sah_ + alpha * epo_;
+    double model = c0 + k * predictor;
+    for (std::size_t j = 0; j < x_.size(); ++j) model += p[3][j] * x_[j];
+    r[0] = sqrt_w_ * (model - m_);
+    if (!jacobian) return true;
+    if (jacobian[0]) jacobian[0][0] = sqrt_w_ * predictor;
+    if (jacobian[1]) jacobian[1][0] = sqrt_w_ * (k * (epo_ - sah_));
+    if (jacobian[2]) jacobian[2][0] = sqrt_w_;
+    if (!x_.empty() && jacobian[3])
+      for (std::size_t j = 0; j < x_.size(); ++j) jacobian[3][j] = sqrt_w_ * x_[j];
     return true;
   }
+
+ private:
+  double sah_, epo_, m_, sqrt_w_;
+  std::vector<double> x_;
 };
 
-// Start from the unconstrained linear least squares m = a*SAH + b*EPO [+ c] (k = a + b,
-// alpha = b / (a + b)) projected into the bounds: for plain least squares the bounded problem is
-// a convex quadratic program in (a, b), so Ceres then only has to walk to the active bound.
-void initial_guess(const Scaled& s, bool intercept, double& k, double& alpha, double& c0) {
-  const Eigen::Index n = Eigen::Index(s.m.size()), q = intercept ? 3 : 2;
-  Eigen::MatrixXd x(n, q);
+struct Parameters {
+  double k = 0, alpha = 0, c0 = 0;
+  std::vector<double> b;
+};
+
+// Start from the unconstrained linear least squares m = a*SAH + b*EPO [+ c] [+ terms] (k = a + b,
+// alpha = b / (a + b); with alpha held, m = k*p [+ ...]) projected into the bounds: for plain
+// least squares the bounded problem is a convex quadratic program in (a, b), so Ceres then only
+// has to walk to the active bound.
+Parameters initial_guess(const Scaled& s, const ModelShape& shape) {
+  const bool fixed = shape.alpha_fixed();
+  const Eigen::Index n = Eigen::Index(s.m.size()), lead = fixed ? 1 : 2;
+  const Eigen::Index terms = Eigen::Index(s.s_t.size()), first_term = lead + shape.intercept;
+  Eigen::MatrixXd x(n, first_term + terms);
   Eigen::VectorXd y(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::size_t j = std::size_t(i);
-    x(i, 0) = s.sqrt_w[j] * s.sah[j];
-    x(i, 1) = s.sqrt_w[j] * s.epo[j];
-    if (intercept) x(i, 2) = s.sqrt_w[j];
-    y(i) = s.sqrt_w[j] * s.m[j];
+    const double w = s.sqrt_w[j];
+    if (fixed) {
+      x(i, 0) = w * ((1 - shape.fixed_alpha) * s.sah[j] + shape.fixed_alpha * s.epo[j]);
+    } else {
+      x(i, 0) = w * s.sah[j];
+      x(i, 1) = w * s.epo[j];
+    }
+    if (shape.intercept) x(i, lead) = w;
+    for (Eigen::Index t = 0; t < terms; ++t) x(i, first_term + t) = w * s.terms[j][std::size_t(t)];
+    y(i) = w * s.m[j];
   }
   const Eigen::VectorXd beta = x.colPivHouseholderQr().solve(y);
-  k = beta(0) + beta(1);
-  c0 = intercept ? beta(2) : 0.0;
-  if (k > 1e-6) {
-    alpha = std::clamp(beta(1) / k, 0.0, 1.0);
-    return;
+  Parameters p;
+  p.k = fixed ? beta(0) : beta(0) + beta(1);
+  p.alpha = fixed ? shape.fixed_alpha : 0.0;
+  p.c0 = shape.intercept ? beta(lead) : 0.0;
+  for (Eigen::Index t = 0; t < terms; ++t) p.b.push_back(beta(first_term + t));
+  if (p.k > 1e-6) {
+    if (!fixed) p.alpha = std::clamp(beta(1) / p.k, 0.0, 1.0);
+    return p;
   }
   // m falls as the predictor grows: k ends on its bound. Start inside, where alpha still acts.
-  k = 1e-3;
-  alpha = 0.5;
+  p.k = 1e-3;
+  if (!fixed) p.alpha = 0.5;
+  return p;
 }
 
 std::unique_ptr<ceres::LossFunction> make_loss(FitLoss loss, double scale) {
@@ -89,21 +139,27 @@ std::unique_ptr<ceres::LossFunction> make_loss(FitLoss loss, double scale) {
   return nullptr;
 }
 
-// Diagonal of the covariance of the free parameters, scaled by sigma^2 = 2 * cost / (n - p)
-// (SSR / (n - p) without a robust loss): Ceres assumes unit-variance residuals.
-void standard_errors(ceres::Problem& problem, const std::vector<double*>& free, double sigma2,
-                     std::vector<double>& se) {
+// Standard errors of the free parameter blocks (each block's diagonal; empty where the
+// covariance cannot be computed), scaled by sigma^2 = 2 * cost / (n - p) (SSR / (n - p) without a
+// robust loss): Ceres assumes unit-variance residuals.
+std::vector<std::vector<double>> standard_errors(ceres::Problem& problem,
+                                                 const std::vector<double*>& free, double sigma2) {
   ceres::Covariance::Options options;
   options.algorithm_type = ceres::DENSE_SVD;
   options.num_threads = 1;
   ceres::Covariance covariance(options);
-  std::vector<const double*> blocks(free.begin(), free.end());
-  se.assign(free.size(), fit_nan);
-  if (free.empty() || !covariance.Compute(blocks, &problem)) return;
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (double* b : free) pairs.emplace_back(b, b);
+  std::vector<std::vector<double>> se(free.size());
+  if (free.empty() || !covariance.Compute(pairs, &problem)) return se;
   for (std::size_t i = 0; i < free.size(); ++i) {
-    double var = 0;
-    if (covariance.GetCovarianceBlock(free[i], free[i], &var)) se[i] = std::sqrt(var * sigma2);
+    const int size = problem.ParameterBlockSize(free[i]);
+    std::vector<double> block(std::size_t(size * size));
+    if (!covariance.GetCovarianceBlock(free[i], free[i], block.data())) continue;
+    for (int j = 0; j < size; ++j)
+      se[i].push_back(std::sqrt(block[std::size_t(j * size + j)] * sigma2));
   }
+  return se;
 }
 
 ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
@@ -118,7 +174,14 @@ ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  if (!summary.IsSolutionUsable())
+  // Started at the linear least-squares optimum (initial_guess), Levenberg-Marquardt may find no
+  // step it can compute at all (the gradient is zero to machine precision) and stop as a failure
+  // after a few such steps; the parameters are then the optimum it started from.
+  const bool stationary = summary.termination_type == ceres::FAILURE &&
+                          std::isfinite(summary.final_cost) &&
+                          summary.final_cost <= summary.initial_cost &&
+                          summary.message.find("invalid steps") != std::string::npos;
+  if (!summary.IsSolutionUsable() && !stationary)
     throw std::runtime_error(fmt::format("fit: Ceres failed: {}", summary.message));
   return summary;
 }
@@ -128,9 +191,10 @@ bool on_alpha_bound(double alpha) { return alpha <= 1e-9 || alpha >= 1 - 1e-9; }
 // k <= 1e-9 in the scaled units, where k is O(1).
 bool on_k_bound(double k) { return k <= 1e-9; }
 
-// The parameters held constant on their bound. alpha is also held when k = 0 (it does not act).
+// The parameters held constant on their bound. alpha is also held when k = 0 (it does not act),
+// and always when the model fixes it.
 struct ActiveSet {
-  bool k = false, alpha = false;
+  bool k = false, alpha = false, alpha_fixed = false;
 };
 
 // Holds k and alpha where they reached a bound, set to the bound exactly. True if any is new.
@@ -141,7 +205,7 @@ bool hold_reached_bounds(ceres::Problem& problem, double& k, double& alpha, Acti
     held.k = newly = true;
     problem.SetParameterBlockConstant(&k);
   }
-  if (!held.alpha && (held.k || on_alpha_bound(alpha))) {
+  if (!held.alpha_fixed && !held.alpha && (held.k || on_alpha_bound(alpha))) {
     if (on_alpha_bound(alpha)) alpha = alpha < 0.5 ? 0 : 1;
     held.alpha = newly = true;
     problem.SetParameterBlockConstant(&alpha);
@@ -166,14 +230,14 @@ double gradient(ceres::Problem& problem, double* x) {
 bool release_wrongly_held(ceres::Problem& problem, double& k, double& alpha, ActiveSet& held) {
   constexpr double tolerance = 1e-12;
   bool wrong = held.k && gradient(problem, &k) < -tolerance;
-  if (held.alpha && !held.k) {
+  if (held.alpha && !held.k && !held.alpha_fixed) {
     const double g = gradient(problem, &alpha);
     wrong = alpha == 0 ? g < -tolerance : g > tolerance;
   }
   if (!wrong) return false;
   if (held.k) problem.SetParameterBlockVariable(&k);
-  if (held.alpha) problem.SetParameterBlockVariable(&alpha);
-  held = {};
+  if (held.alpha && !held.alpha_fixed) problem.SetParameterBlockVariable(&alpha);
+  held = {.k = false, .alpha = held.alpha_fixed, .alpha_fixed = held.alpha_fixed};
   return true;
 }
 
@@ -200,33 +264,41 @@ ceres::Solver::Summary solve_bounded(ceres::Problem& problem, double& k, double&
 
 }  // namespace
 
-Estimate estimate(std::span<const FitRow> rows, bool intercept, FitLoss loss, double loss_scale,
-                  bool covariance) {
+Estimate estimate(std::span<const FitRow> rows, const ModelShape& shape, FitLoss loss,
+                  double loss_scale, bool covariance) {
   const Scaled s = scaled(rows);
-  double k = 0, alpha = 0, c0 = 0;
-  initial_guess(s, intercept, k, alpha, c0);
+  Parameters x = initial_guess(s, shape);
+  double &k = x.k, &alpha = x.alpha, &c0 = x.c0;
+  const std::size_t terms = x.b.size();
 
   std::unique_ptr<ceres::LossFunction> loss_function = make_loss(loss, loss_scale / s.s_m);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
+  std::vector<double*> blocks = {&k, &alpha, &c0};
+  if (terms) blocks.push_back(x.b.data());
   for (std::size_t i = 0; i < s.m.size(); ++i)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, 1, 1, 1>(
-                                 new Residual{s.sah[i], s.epo[i], s.m[i], s.sqrt_w[i]}),
-                             loss_function.get(), &k, &alpha, &c0);
+    problem.AddResidualBlock(new Residual(s.sah[i], s.epo[i], s.m[i], s.sqrt_w[i], s.terms[i]),
+                             loss_function.get(), blocks);
   problem.SetParameterLowerBound(&k, 0, 0.0);
   problem.SetParameterLowerBound(&alpha, 0, 0.0);
   problem.SetParameterUpperBound(&alpha, 0, 1.0);
-  if (!intercept) problem.SetParameterBlockConstant(&c0);
-
+  if (!shape.intercept) problem.SetParameterBlockConstant(&c0);
   ActiveSet held;
+  if (shape.alpha_fixed()) {
+    problem.SetParameterBlockConstant(&alpha);
+    held.alpha = held.alpha_fixed = true;
+  }
+
   Estimate e;
   const ceres::Solver::Summary summary = solve_bounded(problem, k, alpha, held, e.iterations);
   e.k_at_bound = held.k;
-  e.alpha_at_bound = on_alpha_bound(alpha);
+  e.alpha_at_bound = !shape.alpha_fixed() && on_alpha_bound(alpha);
   e.k = k * s.s_m / s.s_x;
   e.alpha = alpha;
   e.c0 = c0 * s.s_m;
+  for (std::size_t j = 0; j < terms; ++j) e.b.push_back(x.b[j] * s.s_m / s.s_t[j]);
+  e.b_se.assign(terms, fit_nan);
   if (!covariance) return e;
 
   // A parameter on its bound stays held there: its covariance would describe an unconstrained
@@ -234,24 +306,26 @@ Estimate estimate(std::span<const FitRow> rows, bool intercept, FitLoss loss, do
   std::vector<double*> free;
   if (!held.k) free.push_back(&k);
   if (!held.alpha) free.push_back(&alpha);
-  if (intercept) free.push_back(&c0);
-  const std::size_t p = intercept ? 3 : 2;
+  if (shape.intercept) free.push_back(&c0);
+  if (terms) free.push_back(x.b.data());
+  const std::size_t p = 1 + !shape.alpha_fixed() + shape.intercept + terms;
   const double sigma2 = 2 * summary.final_cost / double(rows.size() - p);
-  std::vector<double> se;
-  standard_errors(problem, free, sigma2, se);
+  const std::vector<std::vector<double>> se = standard_errors(problem, free, sigma2);
   for (std::size_t i = 0; i < free.size(); ++i) {
-    if (free[i] == &k) e.k_se = se[i] * s.s_m / s.s_x;
-    if (free[i] == &alpha) e.alpha_se = se[i];
-    if (free[i] == &c0) e.c0_se = se[i] * s.s_m;
+    if (se[i].empty()) continue;
+    if (free[i] == &k) e.k_se = se[i][0] * s.s_m / s.s_x;
+    if (free[i] == &alpha) e.alpha_se = se[i][0];
+    if (free[i] == &c0) e.c0_se = se[i][0] * s.s_m;
+    if (free[i] == x.b.data())
+      for (std::size_t j = 0; j < terms; ++j) e.b_se[j] = se[i][j] * s.s_m / s.s_t[j];
   }
   return e;
 }
 
-double automatic_loss_scale(std::span<const FitRow> rows, bool intercept, FitLoss loss) {
-  const Estimate ls = estimate(rows, intercept, FitLoss::none, 0, false);
+double automatic_loss_scale(std::span<const FitRow> rows, const ModelShape& shape, FitLoss loss) {
+  const Estimate ls = estimate(rows, shape, FitLoss::none, 0, false);
   std::vector<double> residual;
-  for (const FitRow& r : rows)
-    residual.push_back(std::sqrt(r.weight) * (r.m - predict(ls, r.sah, r.epo)));
+  for (const FitRow& r : rows) residual.push_back(std::sqrt(r.weight) * (r.m - predict(ls, r)));
   auto median = [](std::vector<double> v) {
     const std::size_t h = v.size() / 2;
     std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(h), v.end());

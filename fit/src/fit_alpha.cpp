@@ -17,11 +17,15 @@ namespace epobvh {
 namespace {
 
 using fit_detail::Estimate;
+using fit_detail::ModelShape;
 
 void check_options(const FitOptions& options) {
   if (!(options.loss_scale >= 0) || !std::isfinite(options.loss_scale))
     throw InputError(fmt::format(
         "fit: loss_scale is {}; it must be > 0, or 0 for the automatic scale", options.loss_scale));
+  if (!std::isnan(options.fixed_alpha) && !(options.fixed_alpha >= 0 && options.fixed_alpha <= 1))
+    throw InputError(
+        fmt::format("fit: fixed_alpha is {}; it must be in [0, 1]", options.fixed_alpha));
 }
 
 std::vector<double> predictor(std::span<const FitRow> rows, double alpha) {
@@ -52,7 +56,7 @@ void goodness(std::span<const FitRow> rows, const Estimate& e, ModelFit& f) {
   const double mean = swm / sw;
   double ssr = 0, sst = 0;
   for (const FitRow& r : rows) {
-    const double e_i = r.m - fit_detail::predict(e, r.sah, r.epo);
+    const double e_i = r.m - fit_detail::predict(e, r);
     ssr += r.weight * e_i * e_i;
     sst += r.weight * (r.m - mean) * (r.m - mean);
   }
@@ -71,8 +75,8 @@ void goodness(std::span<const FitRow> rows, const Estimate& e, ModelFit& f) {
 }
 
 // Refit without each tree in turn (same model, same robust scale) and predict it.
-void leave_one_out(std::span<const FitRow> rows, bool intercept, FitLoss loss, double scale,
-                   ModelFit& f) {
+void leave_one_out(std::span<const FitRow> rows, const ModelShape& shape, FitLoss loss,
+                   double scale, ModelFit& f) {
   if (rows.size() < f.parameters + 2) {
     f.loo_note =
         fmt::format("leave-one-out needs at least {} trees, got {}", f.parameters + 2, rows.size());
@@ -85,13 +89,13 @@ void leave_one_out(std::span<const FitRow> rows, bool intercept, FitLoss loss, d
     subset.insert(subset.end(), rows.begin() + std::ptrdiff_t(i) + 1, rows.end());
     Estimate e;
     try {
-      fit_detail::check_population(subset, intercept);
-      e = fit_detail::estimate(subset, intercept, loss, scale, false);
+      fit_detail::check_population(subset, shape.intercept, f.terms.size(), shape.fixed_alpha);
+      e = fit_detail::estimate(subset, shape, loss, scale, false);
     } catch (const InputError& error) {
       f.loo_note = fmt::format("leave-one-out: without row {}: {}", i + 1, error.what());
       return;
     }
-    const double err = rows[i].m - fit_detail::predict(e, rows[i].sah, rows[i].epo);
+    const double err = rows[i].m - fit_detail::predict(e, rows[i]);
     sse += err * err;
     relative += std::abs(err) / std::abs(rows[i].m);
   }
@@ -152,16 +156,20 @@ const char* to_string(FitLoss loss) {
 
 ModelFit fit_model(std::span<const FitRow> rows, bool intercept, const FitOptions& options) {
   check_options(options);
-  fit_detail::check_population(rows, intercept);
+  const ModelShape shape{intercept, options.fixed_alpha};
+  fit_detail::check_population(rows, intercept, options.terms.size(), options.fixed_alpha);
   double scale = 0;
   if (options.loss != FitLoss::none)
-    scale = options.loss_scale > 0
-                ? options.loss_scale
-                : fit_detail::automatic_loss_scale(rows, intercept, options.loss);
-  const Estimate e = fit_detail::estimate(rows, intercept, options.loss, scale, true);
+    scale = options.loss_scale > 0 ? options.loss_scale
+                                   : fit_detail::automatic_loss_scale(rows, shape, options.loss);
+  const Estimate e = fit_detail::estimate(rows, shape, options.loss, scale, true);
   ModelFit f;
   f.intercept = intercept;
-  f.parameters = intercept ? 3 : 2;
+  f.alpha_fixed = shape.alpha_fixed();
+  f.parameters = 1 + !f.alpha_fixed + intercept + options.terms.size();
+  f.term_names = options.terms;
+  f.terms = e.b;
+  f.terms_se = e.b_se;
   f.alpha = e.alpha;
   f.k = e.k;
   f.c0 = e.c0;
@@ -174,7 +182,7 @@ ModelFit fit_model(std::span<const FitRow> rows, bool intercept, const FitOption
   f.iterations = e.iterations;
   goodness(rows, e, f);
   check_finite(rows, f);
-  if (options.leave_one_out) leave_one_out(rows, intercept, options.loss, scale, f);
+  if (options.leave_one_out) leave_one_out(rows, shape, options.loss, scale, f);
   return f;
 }
 

@@ -119,7 +119,8 @@ double number(const std::vector<std::string>& fields, std::size_t column, const 
 
 const char* to_string(FitTarget target) { return target == FitTarget::time ? "time" : "counts"; }
 
-std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit_target) {
+std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit_target,
+                                          const std::vector<std::string>& terms) {
   const Target target = target_of(fit_target);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the fit input", path));
@@ -130,6 +131,13 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
   const std::size_t scene_c = *c.find("scene"), rays_c = *c.find("rays"), sah_c = *c.find("sah"),
                     epo_c = *c.find("epo"), m_c = *c.find(target.column);
   const std::optional<std::size_t> weight_c = c.find("weight"), tree_c = c.find("tree");
+  const std::optional<std::size_t> refs_c = c.find("refs"), triangles_c = c.find("triangles");
+  std::vector<std::size_t> term_c;
+  for (const std::string& t : terms) {
+    const auto found = c.find(t);
+    if (!found) throw InputError(fmt::format("{}:1: no column '{}' for the term {}", path, t, t));
+    term_c.push_back(*found);
+  }
 
   std::vector<FitGroup> groups;
   std::map<std::pair<std::string, std::string>, std::size_t> group_of;
@@ -148,6 +156,11 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
           fmt::format("{}, column {} ({}): empty{}", where, m_c + 1, target.column, target.hint));
     r.m = number(f, m_c, target.column, where) * target.scale;
     if (weight_c) r.weight = number(f, *weight_c, "weight", where);
+    for (std::size_t j = 0; j < terms.size(); ++j)
+      r.terms.push_back(number(f, term_c[j], terms[j].c_str(), where));
+    if (refs_c && triangles_c)
+      r.split_references =
+          number(f, *refs_c, "refs", where) > number(f, *triangles_c, "triangles", where);
     r.label = tree_c ? f[*tree_c] : where;
     const auto [it, added] = group_of.try_emplace({f[scene_c], f[rays_c]}, groups.size());
     if (added) groups.push_back({f[scene_c], f[rays_c], {}});
@@ -158,8 +171,9 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
 }
 
 std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
-                                      const std::string& rays, FitTarget target) {
-  std::vector<FitGroup> groups = read_fit_groups_csv(path, target);
+                                      const std::string& rays, FitTarget target,
+                                      const std::vector<std::string>& terms) {
+  std::vector<FitGroup> groups = read_fit_groups_csv(path, target, terms);
   std::set<std::string> scenes, ray_types;
   for (FitGroup& g : groups) {
     if (g.scene == scene && g.rays == rays) return std::move(g.rows);

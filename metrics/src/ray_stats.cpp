@@ -33,17 +33,25 @@ RayTypeStats ray_stats(const RaySet& rays, const TraceCounts& c, const CostConst
   s.mrays_per_second = c.seconds > 0 ? double(s.rays) / c.seconds * 1e-6 : 0;
   s.embree_agreement = s.embree_agreement_strict = std::numeric_limits<double>::quiet_NaN();
   if (s.rays == 0) return s;
-  std::uint64_t inner = 0, leaves = 0, tris = 0;
+  std::uint64_t inner = 0, leaves = 0, tris = 0, leaves_hit = 0, tris_hit = 0;
   std::vector<double> m(s.rays);
   double sum_m = 0;
   for (std::size_t i = 0; i < s.rays; ++i) {
     const RayCounts& r = c.counts[i];
     inner += r.inner, leaves += r.leaves, tris += r.tris;
-    s.hits += std::isfinite(c.t[i]);
+    const bool hit = std::isfinite(c.t[i]);
+    s.hits += hit;
+    leaves_hit += hit ? r.leaves : 0;
+    tris_hit += hit ? r.tris : 0;
     m[i] = r.cost(cost);
     sum_m += m[i];
   }
-  const double n = double(s.rays);
+  const double n = double(s.rays), hits = double(s.hits), misses = n - hits;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  s.mean_leaves_hit = s.hits ? double(leaves_hit) / hits : nan;
+  s.mean_tris_hit = s.hits ? double(tris_hit) / hits : nan;
+  s.mean_leaves_miss = misses > 0 ? double(leaves - leaves_hit) / misses : nan;
+  s.mean_tris_miss = misses > 0 ? double(tris - tris_hit) / misses : nan;
   s.mean_inner = double(inner) / n;
   s.mean_leaves = double(leaves) / n;
   s.mean_tris = double(tris) / n;

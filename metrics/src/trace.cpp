@@ -1,6 +1,7 @@
 #include "epobvh/metrics/trace.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "epobvh/core/parallel.h"
 
@@ -24,6 +25,28 @@ TraceCounts trace(const Traverser& tree, const RaySet& rays) {
   });
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+double oracle_cost(const Traverser& tree, const RaySet& rays, const TraceCounts& counts,
+                   const CostConstants& cost) {
+  const std::size_t n = rays.rays.size();
+  const bool occlusion = any_hit(rays.kind);
+  std::vector<double> m(n);
+  parallel_chunks(n, 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      Ray r = rays.rays[i];
+      if (std::isfinite(counts.t[i])) r.tmax = counts.t[i];
+      RayCounts c;
+      if (occlusion)
+        tree.occluded(r, c);
+      else
+        tree.intersect(r, c);
+      m[i] = c.cost(cost);
+    }
+  });
+  double sum = 0;  // in ray order: the same bits for any thread count
+  for (double x : m) sum += x;
+  return n ? sum / double(n) : 0;
 }
 
 std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost) {

@@ -8,6 +8,7 @@
 #include "cli_run.h"
 #include "epobvh/fit/fit.h"
 #include "epobvh/fit/fit_csv.h"
+#include "epobvh/fit/populations.h"
 
 namespace epobvh::test {
 namespace {
@@ -76,6 +77,29 @@ TEST(CliExperiment, ReRunKeepsEveryCellAndFitMatchesTheLibrary) {
   }
   EXPECT_DOUBLE_EQ(t[0]["fit"]["proportional"]["alpha"].get<double>(),
                    fit_alpha(rows).proportional.alpha);
+  // Extra terms from the results' columns, on one population.
+  const std::string terms_json = dir.file("fit_terms.json");
+  const CliResult with_terms =
+      run_cli(dir, {"fit", csv, "--rays", "diffuse", "--terms", "lcv,m_oracle", "--population",
+                    "object-splits", "--no-intercept", "--json", terms_json});
+  ASSERT_EQ(with_terms.status, 0) << describe(with_terms);
+  const nlohmann::json tj = read_json(terms_json)[0];
+  EXPECT_EQ(tj["population"], "object-splits");
+  FitOptions o;
+  o.terms = {"lcv", "m_oracle"};
+  o.with_intercept = false;
+  const std::vector<FitRow> similar = select_population(
+      read_fit_rows_csv(csv, j[0]["scene"], "diffuse", FitTarget::counts, o.terms),
+      Population::object_splits);
+  EXPECT_EQ(tj["fit"]["rows"], similar.size());
+  const FitResult direct = fit_alpha(similar, o);
+  EXPECT_DOUBLE_EQ(tj["fit"]["proportional"]["terms"]["m_oracle"]["b"].get<double>(),
+                   direct.proportional.terms[1]);
+  EXPECT_DOUBLE_EQ(tj["fit"]["proportional"]["alpha"].get<double>(), direct.proportional.alpha);
+  const CliResult unknown = run_cli(dir, {"fit", csv, "--terms", "lvc"});
+  EXPECT_EQ(unknown.status, 2) << describe(unknown);
+  EXPECT_NE(unknown.err.find("no column 'lvc'"), std::string::npos) << unknown.err;
+
   const CliResult bogus = run_cli(dir, {"fit", csv, "--cost", "cycles"});
   EXPECT_EQ(bogus.status, 2) << describe(bogus);
   EXPECT_NE(bogus.err.find("--cost cycles: must be counts or time"), std::string::npos)

@@ -15,6 +15,7 @@
 #include "epobvh/experiments/config.h"
 #include "epobvh/experiments/run.h"
 #include "epobvh/fit/fit.h"
+#include "epobvh/fit/populations.h"
 #include "test_support.h"
 
 namespace epobvh {
@@ -81,7 +82,36 @@ TEST(ExperimentReport, FitsEachGroupAndWritesTablesAndPlots) {
     EXPECT_EQ(f["k"].get<double>(), direct.proportional.k);
   }
 
+  // populations.json: per ray type four populations, each the fits of its selected rows.
+  const PopulationTables tables =
+      population_tables(nlohmann::ordered_json::parse(read(out + "/results.json")));
+  ASSERT_EQ(tables.populations.size(), 8u);
+  for (const auto& p : tables.populations) {
+    std::vector<FitRow> all;
+    for (const auto& r : rows)
+      if (r["rays"] == p["rays"]) {
+        FitRow f{r["sah"].get<double>(), r["epo"].get<double>(), r["m_mean"].get<double>(), 1.0,
+                 r["tree"].get<std::string>()};
+        f.split_references = r["refs"].get<double>() > r["triangles"].get<double>();
+        all.push_back(f);
+      }
+    const std::vector<FitRow> selected =
+        select_population(all, parse_population(p["population"].get<std::string>()));
+    EXPECT_EQ(p["trees"], selected.size());
+    if (!p.contains("alpha")) continue;  // too few trees: the note says so
+    const PredictorComparison c = compare_with_sah(selected);
+    EXPECT_EQ(p["alpha"].get<double>(), c.p.alpha);
+    EXPECT_EQ(p["loo_sah"].get<double>(), c.sah.loo_mean_relative_error);
+    EXPECT_EQ(p["p_beats_sah"].get<bool>(), c.p_beats_sah);
+  }
+  EXPECT_FALSE(tables.terms.empty());
+  EXPECT_TRUE(std::filesystem::exists(out + "/populations.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/terms.csv"));
+
   const std::string report = read(md);
+  EXPECT_NE(report.find("## Populations: does p predict m better than SAH alone?"),
+            std::string::npos);
+  EXPECT_NE(report.find("## What explains the rest? Extra terms"), std::string::npos);
   EXPECT_NE(report.find("## spheres"), std::string::npos);
   EXPECT_NE(report.find("| median | max_leaf=4 |"), std::string::npos);
   const std::string tex = read(out + "/report/tables/trees_spheres.tex");

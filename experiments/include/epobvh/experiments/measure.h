@@ -23,13 +23,18 @@ const std::vector<std::string>& ray_set_types();
 
 struct RaySetMeasurement {
   RaySetEntry set;
-  double nodes_per_ray = 0;     // inner nodes visited (one pair of child-box tests each: c_t)
-  double tris_per_ray = 0;      // ray-triangle tests
-  double leaves_per_ray = 0;    // leaves visited
-  double m_mean = 0;            // measured cost per ray: c_t * nodes_per_ray + c_i * tris_per_ray
-  double m_stddev = 0;          // its population standard deviation over the rays
-  double lcv = 0;               // leaf count variability: std. deviation of leaves per ray
-  double hit_rate = 0;          // fraction of rays that hit a triangle
+  double nodes_per_ray = 0;   // inner nodes visited (one pair of child-box tests each: c_t)
+  double tris_per_ray = 0;    // ray-triangle tests
+  double leaves_per_ray = 0;  // leaves visited
+  double m_mean = 0;          // measured cost per ray: c_t * nodes_per_ray + c_i * tris_per_ray
+  double m_stddev = 0;        // its population standard deviation over the rays
+  double lcv = 0;             // leaf count variability: std. deviation of leaves per ray
+  double hit_rate = 0;        // fraction of rays that hit a triangle
+  // leaves_per_ray and tris_per_ray over the rays that hit, and over those that miss (NaN when
+  // there are none)
+  double leaves_per_hit_ray = 0, leaves_per_miss_ray = 0, tris_per_hit_ray = 0,
+         tris_per_miss_ray = 0;
+  double m_oracle = 0;          // oracle_cost(): m had every ray known its hit distance (trace.h)
   double embree_agreement = 0;  // fraction of rays whose hit agrees with Embree's intersector
   double trace_seconds = 0;
   // The timing kernel's trace time per ray (median of the config's repeats), on one thread and

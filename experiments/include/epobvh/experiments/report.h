@@ -14,6 +14,14 @@ namespace epobvh {
 // "note" says why. One object per group, in the order the groups first appear.
 nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows);
 
+// Per (scene, ray type) and population (populations.h): p against SAH alone by leave-one-out,
+// and what each candidate extra term adds (partial R², ΔAICc, LOO); the report's
+// populations.csv and terms.csv.
+struct PopulationTables {
+  nlohmann::ordered_json populations, terms;
+};
+PopulationTables population_tables(const nlohmann::ordered_json& rows);
+
 struct ReportOptions {
   std::string python = "/usr/bin/python3";  // Debian's, with python3-matplotlib and python3-pandas
   std::string script;  // "": $EPOBVH_REPORT_SCRIPT, else the source tree's, else the installed one

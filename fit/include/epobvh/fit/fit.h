@@ -8,16 +8,21 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace epobvh {
 
-// One tree of the population: its SAH, its EPO and its measured cost per ray m.
+// One tree of the population: its SAH, its EPO and its measured cost per ray m, and the values
+// of the model's extra terms (FitOptions::terms), if any.
 struct FitRow {
   double sah = 0, epo = 0, m = 0;
   // Relative precision of m (e.g. 1 / variance of the mean); residuals are scaled by sqrt(weight).
   double weight = 1;
   // Names the tree in error messages and reports (e.g. "sweep_sah/max_leaf=4").
   std::string label;
+  std::vector<double> terms = {};
+  // The tree references some triangle more than once (spatial splits): its own cluster.
+  bool split_references = false;
 };
 
 enum class FitLoss { none, huber, cauchy };
@@ -31,6 +36,11 @@ struct FitOptions {
   bool with_intercept = true;
   // Leave-one-out prediction error (one refit per tree).
   bool leave_one_out = true;
+  // Extra terms of the model, m ≈ [c0 +] k * p + sum_j b_j * x_j, by name (e.g. results
+  // columns: "lcv"); every row holds their values in FitRow::terms. The b_j are unbounded.
+  std::vector<std::string> terms;
+  // alpha held at this value instead of fitted (0: SAH alone); NaN: fitted.
+  double fixed_alpha = std::numeric_limits<double>::quiet_NaN();
 };
 
 inline constexpr double fit_nan = std::numeric_limits<double>::quiet_NaN();
@@ -44,14 +54,18 @@ struct Correlation {
 // bound, and for alpha when k sits on its bound (then alpha does not change the prediction).
 struct ModelFit {
   bool intercept = false;
-  std::size_t parameters = 0;  // 2 (k, alpha) or 3 (k, alpha, c0)
+  // k, alpha (unless fixed), c0 (with the intercept) and one per extra term
+  std::size_t parameters = 0;
+  bool alpha_fixed = false;
   double alpha = 0, k = 0, c0 = 0;
   double alpha_se = fit_nan, k_se = fit_nan, c0_se = fit_nan;
-  bool alpha_at_bound = false;  // alpha == 0 or alpha == 1
-  bool k_at_bound = false;      // k == 0
-  double loss_scale = 0;        // the robust scale used, in units of m; 0 without a robust loss
-  double ssr = 0;               // weighted sum of squared residuals
-  double sigma = 0;             // sqrt(ssr / (n - parameters))
+  std::vector<std::string> term_names;  // FitOptions::terms
+  std::vector<double> terms, terms_se;  // b_j and their standard errors
+  bool alpha_at_bound = false;          // alpha == 0 or alpha == 1
+  bool k_at_bound = false;              // k == 0
+  double loss_scale = 0;  // the robust scale used, in units of m; 0 without a robust loss
+  double ssr = 0;         // weighted sum of squared residuals
+  double sigma = 0;       // sqrt(ssr / (n - parameters))
   double r2 = 0, adjusted_r2 = 0;
   double aicc = 0, bic = 0;  // Gaussian, from ssr; see docs/fit.md
   Correlation predictor;     // of m with (1 - alpha) * SAH + alpha * EPO

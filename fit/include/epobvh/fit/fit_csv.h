@@ -23,14 +23,17 @@ struct FitGroup {
 
 // Every row, grouped by (scene, rays) in the order the groups first appear. Throws InputError
 // naming the file, the line and the column of the first problem.
+// `terms` names columns read into FitRow::terms, in that order. FitRow::split_references is
+// refs > triangles where both columns are there.
 std::vector<FitGroup> read_fit_groups_csv(const std::string& path,
-                                          FitTarget target = FitTarget::counts);
+                                          FitTarget target = FitTarget::counts,
+                                          const std::vector<std::string>& terms = {});
 
 // The rows whose `scene` and `rays` columns equal the given values, in file order. Throws
 // InputError naming the file, the line and the column of the first problem, and when no row
 // matches (listing the scenes and ray types present).
 std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
-                                      const std::string& rays,
-                                      FitTarget target = FitTarget::counts);
+                                      const std::string& rays, FitTarget target = FitTarget::counts,
+                                      const std::vector<std::string>& terms = {});
 
 }  // namespace epobvh

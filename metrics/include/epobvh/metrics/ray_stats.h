@@ -19,6 +19,9 @@ struct RayTypeStats {
   // and nearest-rank percentiles.
   double mean_cost = 0, stddev_cost = 0, p50_cost = 0, p90_cost = 0, p99_cost = 0;
   double mean_inner = 0, mean_leaves = 0, mean_tris = 0;  // per ray
+  // The same over the rays that hit and over those that miss (NaN for an empty group): misses
+  // traverse to the end, hits stop early, and EPO acts on both differently.
+  double mean_leaves_hit = 0, mean_leaves_miss = 0, mean_tris_hit = 0, mean_tris_miss = 0;
   // LCV, leaf count variability: the population standard deviation of the number of leaves a ray
   // visits, over the rays of the set (docs/traversal.md).
   double lcv = 0;

@@ -22,6 +22,13 @@ struct TraceCounts {
 // (ThreadLimit).
 TraceCounts trace(const Traverser& tree, const RaySet& rays);
 
+// The mean measured cost of the rays had each known its hit distance from the start: every ray
+// traced again with tmax = the distance it stopped at (misses unchanged). What is left is the
+// cost of the segment to the hit, which no traversal order avoids; the rest of m is paid for
+// visiting nodes beyond the hit before finding it, the order-dependent part EPO is about.
+double oracle_cost(const Traverser& tree, const RaySet& rays, const TraceCounts& counts,
+                   const CostConstants& cost);
+
 // Per-ray measured cost m = c_t * inner + c_i * tris, e.g. for a heat map.
 std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost);
 

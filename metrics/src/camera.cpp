@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -113,12 +115,60 @@ Camera parse_camera(std::string_view text, std::string_view source, const Camera
   return c;
 }
 
-Camera read_camera(const std::string& path, const Camera& base) {
+namespace {
+
+std::string camera_file_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open camera file", path));
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_camera(ss.str() + "\n", path, base);
+  return ss.str() + "\n";  // line numbers in errors also for a one-line file
+}
+
+}  // namespace
+
+Camera read_camera(const std::string& path, const Camera& base) {
+  return parse_camera(camera_file_text(path), path, base);
+}
+
+std::string read_camera_entries(const std::string& path, const Camera& base) {
+  const std::string text = camera_file_text(path);
+  parse_camera(text, path, base);
+  std::string entries;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    line = line.substr(0, line.find('#'));
+    std::replace(line.begin(), line.end(), ';', ' ');
+    std::istringstream words(line);
+    for (std::string w; words >> w;) entries += (entries.empty() ? "" : " ") + w;
+  }
+  return entries;
+}
+
+std::string camera_sidecar_path(std::string_view scene_spec) {
+  if (scene_spec.empty() || scene_spec.rfind("builtin:", 0) == 0) return "";
+  std::filesystem::path p{std::string(scene_spec)};
+  if (p.extension() == ".gz") p.replace_extension();
+  return p.replace_extension(".camera").string();
+}
+
+Camera choose_camera(const CameraChoice& choice, std::string_view scene_spec, const Boxf& bounds) {
+  const Camera outside = default_camera(bounds);
+  if (choice.text == kOutsideCamera) {
+    if (!choice.file.empty())
+      throw InputError(fmt::format("{} {} and the camera file {}: give one", choice.text_source,
+                                   kOutsideCamera, choice.file));
+    return outside;
+  }
+  if (!choice.file.empty() || !choice.text.empty()) {
+    const Camera base = choice.file.empty() ? outside : read_camera(choice.file, outside);
+    return choice.text.empty() ? base : parse_camera(choice.text, choice.text_source, base);
+  }
+  const std::string sidecar = camera_sidecar_path(scene_spec);
+  std::error_code ec;
+  if (!sidecar.empty() && std::filesystem::is_regular_file(sidecar, ec))
+    return read_camera(sidecar, outside);
+  return outside;
 }
 
 namespace {

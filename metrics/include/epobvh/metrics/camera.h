@@ -27,6 +27,29 @@ Camera default_camera(const Boxf& bounds);
 Camera parse_camera(std::string_view text, std::string_view source, const Camera& base);
 // Reads a per-scene camera file in the same syntax.
 Camera read_camera(const std::string& path, const Camera& base);
+// The entries of a camera file, checked as read_camera() does, as one line of parse_camera()
+// text without comments: "eye=1,2,3 target=0,0,0".
+std::string read_camera_entries(const std::string& path, const Camera& base);
+
+// The word that asks for default_camera()'s view where a camera is given as text (--camera,
+// a config's `camera`), overriding a scene's sidecar camera.
+inline constexpr std::string_view kOutsideCamera = "outside";
+
+// A scene file's sidecar camera file: the path without ".gz" and then its last extension, plus
+// ".camera" ("a/sibenik.ply.gz" -> "a/sibenik.camera"). "" for a "builtin:" spec.
+std::string camera_sidecar_path(std::string_view scene_spec);
+
+// Where the camera of a scene's primary rays comes from, highest first: `text` (parse_camera
+// syntax over `file`'s keys, or kOutsideCamera), `file`, the sidecar of the scene when that file
+// exists, default_camera() of the bounds. Omitted keys come from the outside view.
+struct CameraChoice {
+  std::string text;
+  std::string text_source = "--camera";  // names `text` in errors
+  std::string file;
+};
+// Throws InputError naming the text or the file (and line) of a malformed camera, or when `text`
+// is kOutsideCamera and `file` is also given.
+Camera choose_camera(const CameraChoice& choice, std::string_view scene_spec, const Boxf& bounds);
 
 // The direction of the ray through pixel (x, y) of a width x height image (row 0 at the top),
 // through the pixel centre; normalised.

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "common.h"
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/camera.h"
@@ -12,8 +14,8 @@ void add_ray_options(CLI::App& cmd, RayArgs& a) {
   cmd.add_option("--rays", a.spec, "ray sets, e.g. diffuse:1000000,primary:1024x768,ao:1000000")
       ->check([](const std::string& v) { return v.empty() ? std::string("empty ray spec") : ""; });
   cmd.add_option("--camera", a.camera,
-                 "primary camera: \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\" (default: from the "
-                 "scene bounds)");
+                 "primary camera: \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\", or \"outside\" "
+                 "(default: the scene's sidecar SCENE.camera, else outside the bounds)");
   input_path(cmd, cmd.add_option("--camera-file", a.camera_file,
                                  "a file with the camera in the same syntax")
                       ->check(CLI::ExistingFile));
@@ -42,17 +44,16 @@ std::vector<RaySet> ray_sets(const Scene& scene, RayArgs& a, std::uint64_t seed)
     return std::move(f.sets);
   }
   a.options.seed = seed;
-  if (!a.camera_file.empty()) {
-    a.options.camera = read_camera(a.camera_file, default_camera(summarize(scene).bounds));
-    a.options.has_camera = true;
-  }
-  if (!a.camera.empty()) {
-    const Camera base =
-        a.options.has_camera ? a.options.camera : default_camera(summarize(scene).bounds);
-    a.options.camera = parse_camera(a.camera, "--camera", base);
-    a.options.has_camera = true;
-  }
   const auto specs = parse_ray_spec(a.spec);
+  const bool primary = std::any_of(specs.begin(), specs.end(),
+                                   [](const RaySetSpec& s) { return s.kind == RayKind::primary; });
+  // Without primary rays only an explicit camera is read, to report its errors; a broken sidecar
+  // must not stop a diffuse-only trace.
+  if (primary || !a.camera.empty() || !a.camera_file.empty()) {
+    a.options.camera =
+        choose_camera({a.camera, "--camera", a.camera_file}, scene.name, summarize(scene).bounds);
+    a.options.has_camera = true;
+  }
   auto sets = staged("generating rays " + a.spec,
                      [&] { return generate_rays(scene.triangles, specs, a.options); });
   if (!a.save_rays.empty()) write_rays(a.save_rays, {fingerprint(scene.triangles), sets});

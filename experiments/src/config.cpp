@@ -171,21 +171,45 @@ std::string scene_label(const std::string& spec) {
   return stem.substr(0, stem.find('.'));
 }
 
+// The scene's camera as parse_camera() text, by the precedence of docs/experiments.md: `camera`
+// (or "outside"), `camera_file` (relative to the config), the scene file's sidecar, the outside
+// view (""). A file's entries are copied into the text, so that the cells' keys change with them.
+void read_scene_camera(const Reader& r, const std::string& file, SceneEntry& s) {
+  const std::string text = r.string("camera", "");
+  const std::string camera_file = r.string("camera_file", "");
+  if (!text.empty() && !camera_file.empty())
+    r.fail(r.get("camera_file"), "camera_file", "give camera or camera_file, not both");
+  if (text == kOutsideCamera) return;
+  if (!text.empty()) {
+    try {
+      parse_camera(text, "camera", Camera{});
+    } catch (const InputError& e) {
+      r.fail(r.get("camera"), "camera", e.what());
+    }
+    s.camera = text;
+    return;
+  }
+  std::string path = camera_sidecar_path(s.path);
+  std::error_code ec;
+  if (!camera_file.empty()) {
+    const std::filesystem::path p(camera_file);
+    path = p.is_absolute() ? camera_file : (std::filesystem::path(file).parent_path() / p).string();
+    if (!std::filesystem::is_regular_file(path, ec))
+      r.fail(r.get("camera_file"), "camera_file", fmt::format("{}: no such file", path));
+  } else if (path.empty() || !std::filesystem::is_regular_file(path, ec)) {
+    return;
+  }
+  s.camera = read_camera_entries(path, Camera{});
+  s.camera_file = path;
+}
+
 SceneEntry read_scene(const std::string& file, const toml::table& t, std::size_t i) {
   Reader r(file, t, where("scene", i));
-  r.only({"name", "spec", "keep_degenerate", "camera"});
+  r.only({"name", "spec", "keep_degenerate", "camera", "camera_file"});
   SceneEntry s;
   s.spec = r.string("spec", "", true);
   s.name = r.string("name", scene_label(s.spec));
   s.load.keep_degenerate = r.boolean("keep_degenerate", false);
-  s.camera = r.string("camera", "");
-  if (!s.camera.empty()) {
-    try {
-      parse_camera(s.camera, "camera", Camera{});
-    } catch (const InputError& e) {
-      r.fail(r.get("camera"), "camera", e.what());
-    }
-  }
   s.origin = r.at(r.get("spec"), "spec");
   s.path = s.spec;
   if (s.spec.rfind("builtin:", 0) == 0) {
@@ -198,6 +222,7 @@ SceneEntry read_scene(const std::string& file, const toml::table& t, std::size_t
     const std::filesystem::path p(s.spec);
     s.path = p.is_absolute() ? s.spec : (std::filesystem::path(file).parent_path() / p).string();
   }
+  read_scene_camera(r, file, s);
   return s;
 }
 

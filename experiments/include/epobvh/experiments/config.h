@@ -20,7 +20,10 @@ struct SceneEntry {
   std::string spec;  // as written in the config: a path (relative to the config) or "builtin:..."
   std::string path;  // what load_scene receives: the resolved path, or the builtin spec
   LoadOptions load;
-  std::string camera;  // of the primary rays and heat maps, in parse_camera()'s syntax; "": default
+  // Of the primary rays and heat maps, in parse_camera()'s syntax; "": the outside view. From the
+  // `camera` key, or the entries of `camera_file` or of the scene file's sidecar.
+  std::string camera;
+  std::string camera_file;  // the file `camera` was read from; "" for the key or the outside view
   // "FILE:LINE: [[scene]] #N, key 'spec'": where the config names it, the prefix of any error
   // about the scene found later (a missing file, one that does not load).
   std::string origin;

@@ -150,8 +150,8 @@ class TraceResult:
 
 @overload
 def trace(
-    scene: Scene, tree: Tree, rays: str, *, seed: int = 1, ct: float = 1.2, ci: float = 1.0,
-    threads: int = 0,
+    scene: Scene, tree: Tree, rays: str, *, seed: int = 1, camera: str = "", ct: float = 1.2,
+    ci: float = 1.0, threads: int = 0,
 ) -> list[TraceResult]: ...
 @overload
 def trace(
@@ -160,7 +160,7 @@ def trace(
     tmin: float = 0.0, tmax: float = ..., any_hit: bool = False,
     ct: float = 1.2, ci: float = 1.0, threads: int = 0,
 ) -> TraceResult: ...
-def generate_rays(scene: Scene, spec: str, *, seed: int = 1) -> list[tuple[str, npt.NDArray[np.float32]]]: ...
+def generate_rays(scene: Scene, spec: str, *, seed: int = 1, camera: str = "") -> list[tuple[str, npt.NDArray[np.float32]]]: ...
 def load_rays(path: str) -> list[tuple[str, npt.NDArray[np.float32]]]: ...
 
 class Correlation:

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
 #include "bindings.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
+#include "epobvh/metrics/camera.h"
 #include "epobvh/metrics/epo.h"
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/sah.h"
@@ -121,20 +123,31 @@ std::vector<Traced> trace_sets(const Scene& scene, const Tree& tree,
   return out;
 }
 
-std::vector<RaySet> generated(const Scene& scene, const std::string& spec, std::uint64_t seed) {
+// The CLI's camera rule: `camera` (text or "outside"), else the scene file's sidecar, else the
+// outside view; read only when there are primary rays.
+std::vector<RaySet> generated(const Scene& scene, const std::string& spec, std::uint64_t seed,
+                              const std::string& camera) {
   const auto specs = parse_ray_spec(spec);
   RayOptions options;
   options.seed = seed;
   py::gil_scoped_release release;
+  if (!camera.empty() || std::any_of(specs.begin(), specs.end(), [](const RaySetSpec& s) {
+        return s.kind == RayKind::primary;
+      })) {
+    options.camera = choose_camera({camera, "camera", ""}, scene.name, summarize(scene).bounds);
+    options.has_camera = true;
+  }
   return generate_rays(scene.triangles, specs, options);
 }
 
 py::object trace_any(const Scene& scene, const Tree& tree, const py::object& rays,
                      const py::object& org, const py::object& dir, float tmin, float tmax,
-                     bool any_hit, std::uint64_t seed, double ct, double ci, int threads) {
+                     bool any_hit, std::uint64_t seed, const std::string& camera, double ct,
+                     double ci, int threads) {
   if (py::isinstance<py::str>(rays))
-    return py::cast(
-        trace_sets(scene, tree, generated(scene, rays.cast<std::string>(), seed), ct, ci, threads));
+    return py::cast(trace_sets(
+        scene, tree, generated(scene, rays.cast<std::string>(), seed, camera), ct, ci, threads));
+  if (!camera.empty()) throw InputError("camera= needs rays given as a spec string");
   RaySet set;
   if (!rays.is_none())
     set = user_rays(rays.cast<py::array>(), any_hit);
@@ -213,15 +226,17 @@ void bind_metrics(py::module_& m) {
   m.def("trace", &trace_any, py::arg("scene"), py::arg("tree"), py::arg("rays") = py::none(),
         py::kw_only(), py::arg("org") = py::none(), py::arg("dir") = py::none(),
         py::arg("tmin") = 0.0f, py::arg("tmax") = std::numeric_limits<float>::infinity(),
-        py::arg("any_hit") = false, py::arg("seed") = 1, py::arg("ct") = c.c_t,
-        py::arg("ci") = c.c_i, py::arg("threads") = 0);
+        py::arg("any_hit") = false, py::arg("seed") = 1, py::arg("camera") = "",
+        py::arg("ct") = c.c_t, py::arg("ci") = c.c_i, py::arg("threads") = 0);
   m.def(
       "generate_rays",
-      [](const Scene& s, const std::string& spec, std::uint64_t seed) {
-        return ray_sets(generated(s, spec, seed));
+      [](const Scene& s, const std::string& spec, std::uint64_t seed, const std::string& camera) {
+        return ray_sets(generated(s, spec, seed, camera));
       },
-      py::arg("scene"), py::arg("spec"), py::kw_only(), py::arg("seed") = 1,
-      "The CLI's ray sets: a list of (kind, (n, 8) float32 rows of org, tmin, dir, tmax)");
+      py::arg("scene"), py::arg("spec"), py::kw_only(), py::arg("seed") = 1, py::arg("camera") = "",
+      "The CLI's ray sets: a list of (kind, (n, 8) float32 rows of org, tmin, dir, tmax); the "
+      "primary camera is `camera` (parse_camera text or \"outside\"), else the scene file's "
+      "sidecar SCENE.camera, else outside the bounds");
   m.def(
       "load_rays", [](const std::string& path) { return ray_sets(read_rays(path).sets); },
       py::arg("path"), "A ray file (--save-rays): a list of (kind, rows) as generate_rays");

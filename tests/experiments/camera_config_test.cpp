@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/config.h"
+#include "epobvh/metrics/camera.h"
 #include "test_support.h"
 
 namespace epobvh {
@@ -69,6 +71,22 @@ TEST(ConfigCamera, ProblemsNameTheFileAndLine) {
       << missing;
   const std::string both = error("camera = \"eye=1,1,1\"\ncamera_file = \"view.camera\"");
   EXPECT_NE(both.find("not both"), std::string::npos) << both;
+}
+
+// paper.toml names the shipped interior views (scenes/cameras/) for every interior scene, and
+// leaves the bunny, an object, to the outside view.
+TEST(ConfigCamera, ThePaperUsesTheShippedInteriorViews) {
+  const std::string source = EPOBVH_SOURCE_DIR;
+  const ExperimentConfig paper = parse_config(source + "/experiments/paper.toml");
+  for (const SceneEntry& s : paper.scenes) {
+    if (s.name == "bunny") {
+      EXPECT_EQ(s.camera, "");
+      continue;
+    }
+    const std::string shipped = source + "/scenes/cameras/" + s.name + ".camera";
+    EXPECT_TRUE(std::filesystem::equivalent(s.camera_file, shipped)) << s.camera_file;
+    EXPECT_EQ(s.camera, read_camera_entries(shipped, Camera{})) << s.name;
+  }
 }
 
 }  // namespace

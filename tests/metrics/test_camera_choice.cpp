@@ -1,5 +1,5 @@
 // Which camera a scene's primary rays use: the explicit camera, a camera file, the scene file's
-// sidecar, the outside view.
+// sidecar, the outside view; and the interior views shipped for the shared scenes.
 
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "epobvh/core/error.h"
+#include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/camera.h"
 #include "test_support.h"
 
@@ -87,6 +88,26 @@ TEST(CameraEntries, DropCommentsAndSeparators) {
   EXPECT_NE(
       error_of([&] { read_camera_entries(dir.file("bad.camera"), Camera{}); }).find("bad.camera:2"),
       std::string::npos);
+}
+
+// The interior views shipped in scenes/cameras/ parse and put the eye inside the scene's box;
+// the box is computed from the loaded scene, not taken from the README.
+TEST(ShippedCameras, PutTheEyeInsideTheScene) {
+  const std::filesystem::path dir = std::filesystem::path(EPOBVH_SOURCE_DIR) / "scenes/cameras";
+  int checked = 0;
+  for (const char* name : {"sibenik", "sponza_dabrovic", "conference", "sanmiguel_partial"}) {
+    const std::string camera_file = (dir / (std::string(name) + ".camera")).string();
+    ASSERT_TRUE(std::filesystem::exists(camera_file)) << camera_file;
+    const std::string scene = test::shared_scene(std::string(name) + ".ply.gz");
+    if (scene.empty()) continue;
+    const Boxf bounds = summarize(load_scene(scene, {true})).bounds;
+    const Camera c = read_camera(camera_file, default_camera(bounds));
+    EXPECT_TRUE(bounds.contains(c.eye))
+        << name << ": eye " << c.eye.x << "," << c.eye.y << "," << c.eye.z;
+    EXPECT_NO_THROW(frame(c, 640, 480)) << name;
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "no shared scenes";
 }
 
 }  // namespace

@@ -54,6 +54,17 @@ add_test(NAME consumer_package
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_package PROPERTIES LABELS package TIMEOUT 600)
 
+# examples/renderer, built against the installed package, renders a small image; image_check
+# (stb_image only) reads the PNGs for tests/renderer/run.cmake's checks.
+add_executable(image_check renderer/image_check.cpp)
+add_test(NAME renderer_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/renderer -DGENERATOR=${CMAKE_GENERATOR}
+          "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+          -DEPOBVH=$<TARGET_FILE:epobvh_cli> -DCHECK=$<TARGET_FILE:image_check>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/renderer/run.cmake)
+set_tests_properties(renderer_package PROPERTIES LABELS package TIMEOUT 600)
+
 # The Python module's pytest suite, one test per file, with the interpreter the module was built
 # for and the module of this build tree.
 if(EPOBVH_PYTHON)

@@ -50,9 +50,10 @@ std::vector<RaySet> ray_sets(const Scene& scene, RayArgs& a, std::uint64_t seed)
   // Without primary rays only an explicit camera is read, to report its errors; a broken sidecar
   // must not stop a diffuse-only trace.
   if (primary || !a.camera.empty() || !a.camera_file.empty()) {
-    a.options.camera =
-        choose_camera({a.camera, "--camera", a.camera_file}, scene.name, summarize(scene).bounds);
-    a.options.has_camera = true;
+    const Boxf bounds = summarize(scene).bounds;
+    a.options.camera = choose_camera({a.camera, "--camera", a.camera_file}, scene.name, bounds);
+    // The outside view stays unset, so that messages call it the default camera.
+    a.options.has_camera = !(a.options.camera == default_camera(bounds));
   }
   auto sets = staged("generating rays " + a.spec,
                      [&] { return generate_rays(scene.triangles, specs, a.options); });

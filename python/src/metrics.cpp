@@ -134,8 +134,9 @@ std::vector<RaySet> generated(const Scene& scene, const std::string& spec, std::
   if (!camera.empty() || std::any_of(specs.begin(), specs.end(), [](const RaySetSpec& s) {
         return s.kind == RayKind::primary;
       })) {
-    options.camera = choose_camera({camera, "camera", ""}, scene.name, summarize(scene).bounds);
-    options.has_camera = true;
+    const Boxf bounds = summarize(scene).bounds;
+    options.camera = choose_camera({camera, "camera", ""}, scene.name, bounds);
+    options.has_camera = !(options.camera == default_camera(bounds));  // as the CLI's
   }
   return generate_rays(scene.triangles, specs, options);
 }

@@ -14,6 +14,7 @@ struct Camera {
   Vec3f target{0, 0, 0};
   Vec3f up{0, 1, 0};
   float fov_y = 60;  // vertical field of view, degrees
+  bool operator==(const Camera&) const = default;
 };
 
 // Looks at the centre of `bounds` from outside: from the direction (0.3, 0.4, 1) (normalised;

@@ -10,7 +10,9 @@
 #include <epobvh/builder/option_table.h>
 #include <epobvh/core/scene_io.h>
 #include <epobvh/metrics/camera.h>
+#include <epobvh/metrics/rays.h>  // kMaxImageSide
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -29,6 +31,23 @@ struct Args {
   renderer::Settings settings;
 };
 
+template <typename T = std::uint32_t>
+T whole(std::string_view flag, const std::string& value) {
+  T v = 0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || end != value.data() + value.size())
+    throw std::runtime_error(std::string(flag) + " = " + value + ": must be an integer >= 0");
+  return v;
+}
+
+float fraction(std::string_view flag, const std::string& value) {
+  float v = 0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || end != value.data() + value.size() || !(v > 0 && v <= 1))
+    throw std::runtime_error(std::string(flag) + " = " + value + ": must be a number in (0, 1]");
+  return v;
+}
+
 // The renderer's own options; every other --KEY is one of epobvh's build options (option_table.h).
 bool own_option(std::string_view flag, const std::string& value, Args& a) {
   if (flag == "--builder")
@@ -40,17 +59,17 @@ bool own_option(std::string_view flag, const std::string& value, Args& a) {
   else if (flag == "--camera-file")
     a.camera.file = value;
   else if (flag == "--width")
-    a.settings.width = std::stoul(value);
+    a.settings.width = whole(flag, value);
   else if (flag == "--height")
-    a.settings.height = std::stoul(value);
+    a.settings.height = whole(flag, value);
   else if (flag == "--spp")
-    a.settings.spp = std::stoul(value);
+    a.settings.spp = whole(flag, value);
   else if (flag == "--seed")
-    a.settings.seed = std::stoull(value);
+    a.settings.seed = whole<std::uint64_t>(flag, value);
   else if (flag == "--threads")
-    a.settings.threads = std::stoul(value);
+    a.settings.threads = whole(flag, value);
   else if (flag == "--ao-distance")
-    a.settings.ao_distance = std::stof(value);
+    a.settings.ao_distance = fraction(flag, value);
   else
     return false;
   return true;
@@ -85,8 +104,9 @@ Args parse_args(int argc, char** argv) {
     row->set_text(a.build, value);
   }
   if (a.scene.empty() || a.output.empty()) throw std::runtime_error("give a SCENE and -o OUT.png");
-  if (!a.settings.width || !a.settings.height || !a.settings.spp)
-    throw std::runtime_error("--width, --height and --spp must be positive");
+  const auto side_ok = [](std::uint32_t n) { return n > 0 && n <= epobvh::kMaxImageSide; };
+  if (!side_ok(a.settings.width) || !side_ok(a.settings.height) || !a.settings.spp)
+    throw std::runtime_error("--width and --height must be in [1, 16384], --spp positive");
   a.build.threads = int(a.settings.threads);
   epobvh::check(a.build);
   return a;

@@ -77,8 +77,8 @@ class Scene {
       throw std::runtime_error("the tree is deeper than the renderer's stack");
   }
 
-  // The nearest triangle: the nearer child is visited first, and subtrees entered beyond the
-  // best hit so far are skipped.
+  // The nearest triangle: the nearer child is visited first, and a subtree the ray enters beyond
+  // the best hit so far is skipped.
   Hit closest_hit(const Ray& ray) const {
     Hit best;
     walk(
@@ -103,12 +103,17 @@ class Scene {
   }
 
  private:
+  struct Pending {
+    std::uint32_t node;
+    float t_enter;  // where the ray enters its box
+  };
+
   // Calls on_hit(triangle, t) for hits before `tmax` (which on_hit may lower through the
   // reference); on_hit returns true to stop.
   template <typename OnHit>
   void walk(const Ray& ray, OnHit on_hit, const float& tmax) const {
     const RayBox rb(ray);
-    std::uint32_t stack[kMaxDepth];
+    Pending stack[kMaxDepth];
     int top = 0;
     if (enter(rb, bvh_.root().bounds, tmax) == std::numeric_limits<float>::infinity()) return;
     std::uint32_t node = 0;
@@ -119,8 +124,11 @@ class Scene {
       } else if (push_children(rb, n, tmax, node, stack, top)) {
         continue;
       }
-      if (top == 0) return;
-      node = stack[--top];
+      // A subtree pushed before the best hit came closer may now lie beyond it.
+      do {
+        if (top == 0) return;
+        node = stack[--top].node;
+      } while (stack[top].t_enter > tmax);
     }
   }
 
@@ -137,14 +145,14 @@ class Scene {
   // Sets `node` to the nearer child the ray enters and pushes the farther; false when it enters
   // neither.
   bool push_children(const RayBox& rb, const epobvh::BvhNode& n, float tmax, std::uint32_t& node,
-                     std::uint32_t* stack, int& top) const {
+                     Pending* stack, int& top) const {
     const float inf = std::numeric_limits<float>::infinity();
     float tl = enter(rb, bvh_.nodes[n.left()].bounds, tmax);
     float tr = enter(rb, bvh_.nodes[n.right()].bounds, tmax);
     std::uint32_t near = n.left(), far = n.right();
     if (tr < tl) std::swap(tl, tr), std::swap(near, far);
     if (tl == inf) return false;
-    if (tr != inf) stack[top++] = far;
+    if (tr != inf) stack[top++] = {far, tr};
     node = near;
     return true;
   }

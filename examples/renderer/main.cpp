@@ -134,9 +134,10 @@ int run(const Args& a) {
                        epobvh::length(bounds.extent()), a.settings, stats);
   if (!renderer::write_png(a.output.c_str(), image))
     throw std::runtime_error("cannot write " + a.output);
-  std::printf("%ux%u, %u spp: %llu rays in %.3f s, %.2f Mrays/s\n", image.width, image.height,
-              a.settings.spp, static_cast<unsigned long long>(stats.rays), stats.seconds,
-              double(stats.rays) / stats.seconds * 1e-6);
+  std::printf(
+      "%ux%u, %u spp: %llu rays in %.3f s, %.2f Mrays/s (%.2f per CPU second)\n", image.width,
+      image.height, a.settings.spp, static_cast<unsigned long long>(stats.rays), stats.seconds,
+      double(stats.rays) / stats.seconds * 1e-6, double(stats.rays) / stats.cpu_seconds * 1e-6);
   return 0;
 }
 

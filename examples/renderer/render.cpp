@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numbers>
 #include <thread>
 
@@ -113,10 +114,12 @@ GrayImage render(const Scene& scene, const epobvh::CameraFrame& camera, float di
   const unsigned n =
       settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   std::vector<std::thread> workers;
   for (unsigned i = 0; i < n; ++i) workers.emplace_back(work);
   for (std::thread& w : workers) w.join();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   stats.rays = rays;
   return image;
 }

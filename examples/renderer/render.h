@@ -28,7 +28,8 @@ struct GrayImage {
 
 struct RenderStats {
   std::uint64_t rays = 0;  // camera and occlusion rays traced
-  double seconds = 0;
+  double seconds = 0;      // wall clock
+  double cpu_seconds = 0;  // of all threads: what a shared machine does not inflate as much
 };
 
 // `diagonal` is the length of the scene bounds' diagonal: it scales the occlusion distance and

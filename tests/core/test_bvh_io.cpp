@@ -152,10 +152,10 @@ TEST(BvhIo, WrongMagicOrVersion) {
   EXPECT_NE(read_error(path).find("not an epobvh"), std::string::npos) << read_error(path);
 
   std::vector<char> version = bytes;
-  version[8] = 2;
+  version[8] = 3;
   spit(path, version);
   EXPECT_NE(read_error(path).find("byte 8"), std::string::npos) << read_error(path);
-  EXPECT_NE(read_error(path).find("version 2"), std::string::npos) << read_error(path);
+  EXPECT_NE(read_error(path).find("version 3"), std::string::npos) << read_error(path);
 }
 
 TEST(BvhIo, EveryFlippedByteIsCaught) {
@@ -275,6 +275,170 @@ TEST(BvhIo, CheckForSceneRefusesAnotherSceneAndAnInvalidTree) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("t.bvh: invalid tree: "), std::string::npos) << e.what();
   }
+}
+
+// Version 2: the hand tree as a BVH4, the root over leaf 0 and an inner node over leaves 1, 2.
+WideBvh hand_wide() {
+  const Bvh b = hand_tree();
+  WideBvh w;
+  w.width = 4;
+  w.triangle_count = 3;
+  w.bounds = b.nodes[0].bounds;
+  w.refs = {0, 1, 2};
+  w.nodes.resize(2);
+  w.nodes[0].set(0, b.nodes[1].bounds, 0, 1);
+  w.nodes[0].set(1, b.nodes[2].bounds, 1, 0);
+  w.nodes[1].set(0, b.nodes[3].bounds, 1, 1);
+  w.nodes[1].set(1, b.nodes[4].bounds, 2, 1);
+  return w;
+}
+
+BvhFile wide_file() {
+  return {expand_to_binary(hand_wide()).bvh, fingerprint(hand_scene()), kBuilder, hand_wide()};
+}
+
+// header 40 + "hand-made" + the root's box 24; a node of width 4 is 128 bytes.
+constexpr std::size_t kWideNodesAt = 40 + 9 + 24;
+
+// Rewrites the checksum after an edit, so that the reader meets the edit itself.
+void reseal(std::vector<char>& bytes) {
+  const std::uint64_t h = fnv1a(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+}
+
+TEST(BvhIoWide, RoundTripKeepsEveryByteAndReadsTheExpansion) {
+  test::TempDir dir;
+  write_bvh(dir.file("w.bvh"), wide_file());
+  const BvhFile f = read_bvh(dir.file("w.bvh"));
+  ASSERT_TRUE(f.wide.has_value());
+  EXPECT_EQ(*f.wide, hand_wide());
+  EXPECT_EQ(f.builder, kBuilder);
+  EXPECT_EQ(f.scene_fingerprint, fingerprint(hand_scene()));
+  // The binary view of the wide tree is the hand tree itself: two slots need no chain node.
+  EXPECT_EQ(f.bvh, hand_tree());
+  const Scene scene{"hand", hand_scene(), {}};
+  EXPECT_NO_THROW(check_bvh_for(f, "w.bvh", scene));
+  // A binary tree is still written as version 1.
+  write_bvh(dir.file("b.bvh"), hand_file());
+  EXPECT_EQ(at<std::uint32_t>(slurp(dir.file("b.bvh")), 8), 1u);
+  EXPECT_FALSE(read_bvh(dir.file("b.bvh")).wide.has_value());
+}
+
+TEST(BvhIoWide, ByteLayoutOfVersion2) {
+  test::TempDir dir;
+  write_bvh(dir.file("w.bvh"), wide_file());
+  const std::vector<char> b = slurp(dir.file("w.bvh"));
+  ASSERT_EQ(b.size(), kWideNodesAt + 2 * 128 + 3 * 4 + 8);
+  EXPECT_EQ(at<std::uint32_t>(b, 8), 2u);   // version
+  EXPECT_EQ(at<std::uint32_t>(b, 12), 3u);  // triangles
+  EXPECT_EQ(at<std::uint32_t>(b, 24), 4u);  // width
+  EXPECT_EQ(at<std::uint32_t>(b, 28), 2u);  // nodes
+  EXPECT_EQ(at<std::uint32_t>(b, 32), 3u);  // references
+  EXPECT_EQ(at<std::uint32_t>(b, 36), 9u);  // name length
+  EXPECT_EQ(std::string(b.data() + 40, 9), kBuilder);
+  EXPECT_EQ(at<float>(b, 49 + 12), 3.0f);  // the root's hi.x
+  // Node 1: lo_x of its four slots, then lo_y, lo_z, hi_x, hi_y, hi_z, child, count.
+  const std::size_t n1 = kWideNodesAt + 128;
+  EXPECT_EQ(at<float>(b, n1 + 0), 2.0f);                       // slot 0 lo.x
+  EXPECT_EQ(at<float>(b, n1 + 4 * 4 + 4), 2.0f);               // slot 1 lo.y
+  EXPECT_EQ(at<float>(b, n1 + 4 * 16 + 4), 3.0f);              // slot 1 hi.y
+  EXPECT_EQ(at<std::uint32_t>(b, n1 + 96 + 4), 2u);            // slot 1 child: reference 2
+  EXPECT_EQ(at<std::uint32_t>(b, n1 + 112 + 4), 1u);           // slot 1 count
+  EXPECT_EQ(at<std::uint32_t>(b, n1 + 96 + 8), kEmptySlot);    // slot 2 unused
+  EXPECT_EQ(at<std::uint32_t>(b, kWideNodesAt + 96 + 4), 1u);  // root slot 1: node 1
+  EXPECT_EQ(at<std::uint64_t>(b, b.size() - 8), fnv1a(b.data(), b.size() - 8));
+}
+
+TEST(BvhIoWide, TruncationAtEveryOffsetIsReported) {
+  test::TempDir dir;
+  write_bvh(dir.file("w.bvh"), wide_file());
+  const std::vector<char> bytes = slurp(dir.file("w.bvh"));
+  const std::string path = dir.file("cut.bvh");
+  const std::regex offset("byte [0-9]+");
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    spit(path, {bytes.begin(), bytes.begin() + std::ptrdiff_t(k)});
+    const std::string msg = read_error(path);
+    ASSERT_NE(msg.find(path), std::string::npos) << k << ": " << msg;
+    ASSERT_TRUE(std::regex_search(msg, offset)) << k << ": " << msg;
+  }
+}
+
+TEST(BvhIoWide, EveryFlippedByteIsCaught) {
+  test::TempDir dir;
+  write_bvh(dir.file("w.bvh"), wide_file());
+  const std::vector<char> bytes = slurp(dir.file("w.bvh"));
+  const std::string path = dir.file("flip.bvh");
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    std::vector<char> b = bytes;
+    b[k] ^= 0x10;
+    spit(path, b);
+    const std::string msg = read_error(path);
+    ASSERT_NE(msg.find(path), std::string::npos) << k << ": " << msg;
+  }
+}
+
+TEST(BvhIoWide, MalformedTreesAreReportedWithTheirOffset) {
+  test::TempDir dir;
+  write_bvh(dir.file("w.bvh"), wide_file());
+  const std::vector<char> bytes = slurp(dir.file("w.bvh"));
+  const std::string path = dir.file("bad.bvh");
+  auto edit = [&](std::size_t offset, std::uint32_t value) {
+    std::vector<char> b = bytes;
+    std::memcpy(b.data() + offset, &value, 4);
+    reseal(b);
+    spit(path, b);
+    return read_error(path);
+  };
+  std::string msg = edit(24, 3);
+  EXPECT_NE(msg.find("byte 24: width 3"), std::string::npos) << msg;
+  // The root's slot 1 pointing at the root: a cycle.
+  msg = edit(kWideNodesAt + 96 + 4, 0);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 0: slot 1", kWideNodesAt)), std::string::npos)
+      << msg;
+  // Node 1's slot 1 covering references [2, 4) of 3.
+  msg = edit(kWideNodesAt + 128 + 112 + 4, 2);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 1: slot 1 points past", kWideNodesAt + 128)),
+            std::string::npos)
+      << msg;
+  // A slot used after an empty one.
+  msg = edit(kWideNodesAt + 128 + 112 + 12, 1);
+  EXPECT_NE(msg.find(fmt::format("byte {}: node 1: slot 3 is used after", kWideNodesAt + 128)),
+            std::string::npos)
+      << msg;
+  // A reference to a triangle the scene does not have.
+  msg = edit(kWideNodesAt + 256 + 4, 7);
+  EXPECT_NE(msg.find("reference 1 names triangle 7 of 3"), std::string::npos) << msg;
+  // A node count that does not fit the file.
+  msg = edit(28, 3);
+  EXPECT_NE(msg.find("byte 28"), std::string::npos) << msg;
+}
+
+TEST(BvhIoWide, FaultsAndTheBinaryExpansion) {
+  WideBvh w = hand_wide();
+  EXPECT_FALSE(wide_fault(w).has_value());
+  WideBvh one = w;
+  one.nodes[1].set(1, Boxf(), kEmptySlot, 0);  // an inner node of one child
+  ASSERT_TRUE(wide_fault(one).has_value());
+  EXPECT_EQ(wide_fault(one)->node, 1u);
+  WideBvh extra = w;
+  extra.nodes.push_back(extra.nodes[1]);
+  ASSERT_TRUE(wide_fault(extra).has_value());
+  EXPECT_EQ(wide_fault(extra)->why, "not reached from the root");
+  EXPECT_THROW(expand_to_binary(extra), InputError);
+  // Four slots at the root: the binary view chains them, 0 | (1 | (2 | 3)).
+  WideBvh four;
+  four.width = 4;
+  four.triangle_count = 4;
+  four.refs = {0, 1, 2, 3};
+  four.bounds = Boxf({0, 0, 0}, {4, 1, 1});
+  four.nodes.resize(1);
+  for (std::uint32_t s = 0; s < 4; ++s)
+    four.nodes[0].set(s, Boxf({float(s), 0, 0}, {s + 1.0f, 1, 1}), s, 1);
+  const BinaryExpansion x = expand_to_binary(four);
+  ASSERT_EQ(x.bvh.nodes.size(), 7u);
+  EXPECT_EQ(x.bvh.nodes[2].bounds, Boxf({1, 0, 0}, {4, 1, 1}));  // the chain over slots 1..3
+  EXPECT_EQ(x.inner, (std::vector<std::uint8_t>{1, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(x.leaf_refs, (std::vector<std::uint32_t>{0, 1, 0, 1, 0, 1, 1}));
 }
 
 }  // namespace

@@ -2,17 +2,23 @@
 // Reading and writing trees in the versioned little-endian .bvh format of docs/bvh-format.md.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/scene.h"
+#include "epobvh/core/wide_bvh.h"
 
 namespace epobvh {
 
+// A binary tree is written as version 1, a wide one (`wide` set) as version 2; both are read.
 struct BvhFile {
+  // The binary tree; for a wide file, the wide tree's binary expansion (expand_to_binary), so that
+  // what reads binary trees only reads a valid tree over the same boxes and references.
   Bvh bvh;
-  std::uint64_t scene_fingerprint = 0;  // fingerprint() of the scene's triangles
-  std::string builder;                  // the builder's name and options, for people
+  std::uint64_t scene_fingerprint = 0;         // fingerprint() of the scene's triangles
+  std::string builder;                         // the builder's name and options, for people
+  std::optional<WideBvh> wide = std::nullopt;  // a wide tree: written and read as version 2
 };
 
 void write_bvh(const std::string& path, const BvhFile& file);

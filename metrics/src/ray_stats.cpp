@@ -62,13 +62,16 @@ RayTypeStats ray_stats(const RaySet& rays, const TraceCounts& c, const CostConst
   return s;
 }
 
-TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
-                              const std::vector<RaySet>& sets, const TraceOptions& options) {
+namespace {
+
+template <typename Tree, typename Layout>
+TraceReport measure_with(const Layout& layout, const std::vector<Triangle>& triangles,
+                         const std::vector<RaySet>& sets, const TraceOptions& options) {
   ThreadLimit limit(options.threads);
   // Before any work and with or without Embree: a ray that cannot be traced is an error, never
   // a count of zero or Embree's assertion.
   for (const RaySet& set : sets) check_rays(set, fmt::format("the {} rays", to_string(set.kind)));
-  const Traverser tree(bvh, triangles);
+  const Tree tree(layout, triangles);
   std::optional<EmbreeReference> embree;
   if (options.check_embree) embree.emplace(triangles);
   TraceReport report;
@@ -86,6 +89,18 @@ TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& trian
     report.sets.push_back(s);
   }
   return report;
+}
+
+}  // namespace
+
+TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                              const std::vector<RaySet>& sets, const TraceOptions& options) {
+  return measure_with<Traverser>(bvh, triangles, sets, options);
+}
+
+TraceReport measure_traversal(const WideBvh& wide, const std::vector<Triangle>& triangles,
+                              const std::vector<RaySet>& sets, const TraceOptions& options) {
+  return measure_with<WideTraverser>(wide, triangles, sets, options);
 }
 
 }  // namespace epobvh

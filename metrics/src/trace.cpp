@@ -6,7 +6,10 @@
 
 namespace epobvh {
 
-TraceCounts trace(const Traverser& tree, const RaySet& rays) {
+namespace {
+
+template <typename Tree>
+TraceCounts trace_with(const Tree& tree, const RaySet& rays) {
   const std::size_t n = rays.rays.size();
   TraceCounts out;
   out.counts.assign(n, RayCounts{});
@@ -25,6 +28,11 @@ TraceCounts trace(const Traverser& tree, const RaySet& rays) {
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
+
+}  // namespace
+
+TraceCounts trace(const Traverser& tree, const RaySet& rays) { return trace_with(tree, rays); }
+TraceCounts trace(const WideTraverser& tree, const RaySet& rays) { return trace_with(tree, rays); }
 
 std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost) {
   std::vector<float> m(counts.counts.size());

@@ -5,49 +5,9 @@
 #include "epobvh/core/error.h"
 #include "epobvh/core/walk.h"
 #include "epobvh/metrics/watertight.h"
+#include "slab.h"
 
 namespace epobvh {
-
-namespace {
-
-// gamma(n) = n u / (1 - n u) with u = 2^-24 (Pharr, Jakob and Humphreys, PBR 3.9): the bound on
-// the relative rounding error of the slab distances.
-constexpr float kGamma3 = 3.0f * 0x1p-24f / (1.0f - 3.0f * 0x1p-24f);
-constexpr float kExitScale = 1.0f + 2.0f * kGamma3;
-
-// What the slab test needs per ray; hand-written because it runs for every node visit of every
-// ray: the inverse direction and, per axis, the offset (0 or 3) of the near plane in the box's
-// {lo, hi} float array, so that no per-axis min/max or swap is needed.
-struct SlabRay {
-  Vec3f org, inv;
-  int near[3], far[3];
-
-  explicit SlabRay(const Ray& r) : org(r.org) {
-    inv = {1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z};
-    for (int k = 0; k < 3; ++k) {
-      near[k] = (&inv.x)[k] >= 0 ? k : k + 3;
-      far[k] = (&inv.x)[k] >= 0 ? k + 3 : k;
-    }
-  }
-
-  // Entry distance into `b` if the segment [tmin, tmax] overlaps it, else +inf. An axis whose
-  // direction is zero gives 0 * inf = NaN when the origin lies on a slab plane; the comparisons
-  // below are written so that NaN never narrows the interval (the conservative choice).
-  float enter(const Boxf& b, float tmin, float tmax) const {
-    const float* f = &b.lo.x;
-    float tn = tmin, tf = tmax;
-    for (int k = 0; k < 3; ++k) {
-      const float o = (&org.x)[k], i = (&inv.x)[k];
-      const float t0 = (f[near[k]] - o) * i;
-      const float t1 = (f[far[k]] - o) * i * kExitScale;
-      tn = t0 > tn ? t0 : tn;
-      tf = t1 < tf ? t1 : tf;
-    }
-    return tn <= tf ? tn : std::numeric_limits<float>::infinity();
-  }
-};
-
-}  // namespace
 
 Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
     : nodes_(bvh.nodes), ids_(bvh.refs) {
@@ -87,7 +47,7 @@ Hit Traverser::trace(const Ray& ray, RayCounts& counts) const {
 template <bool AnyHit>
 Hit Traverser::trace_with_stack(const Ray& ray, RayCounts& counts,
                                 TraversalStackEntry* stack) const {
-  const SlabRay slab(ray);
+  const detail::SlabRay slab(ray);
   const WatertightRay wt(ray);
   Hit hit;
   float tmax = ray.tmax;

@@ -2,13 +2,16 @@
 // hit or miss and the distance (relative 1e-4) agree on at least 99.99% of rays, for every
 // builder and scene here.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <type_traits>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/collapse.h"
 #include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/embree_reference.h"
@@ -32,9 +35,12 @@ struct Reference {
     for (const RaySet& s : sets) embree.push_back(scene.trace(s));
   }
 
-  void expect_agreement(const Bvh& bvh, const std::vector<Triangle>& tris,
+  // Layout: Bvh, traced by Traverser, or WideBvh, by WideTraverser.
+  template <typename Layout>
+  void expect_agreement(const Layout& bvh, const std::vector<Triangle>& tris,
                         const std::string& what) const {
-    const Traverser tree(bvh, tris);
+    using Tree = std::conditional_t<std::is_same_v<Layout, WideBvh>, WideTraverser, Traverser>;
+    const Tree tree(bvh, tris);
     for (std::size_t i = 0; i < sets.size(); ++i) {
       const TraceCounts ours = trace(tree, sets[i]);
       const double a = agreement(sets[i], ours, embree[i]);
@@ -133,6 +139,20 @@ TEST(EmbreeAgreement, EveryBuilderOnBuiltinScenes) {
     }
   }
   if (checked == 0) GTEST_SKIP() << "no builder or built-in scene is implemented yet";
+}
+
+// The wide kernel on BVH4 and BVH8 collapsed from the trees of three builders.
+TEST(EmbreeAgreement, WideTreesOnBuiltinScenes) {
+  for (const char* spec : {"builtin:room?tris=2000", "builtin:slivers?tris=1500"}) {
+    const std::vector<Triangle> tris = make_builtin(parse_builtin_spec(spec));
+    const Reference ref(tris, "diffuse:10000,primary:100x75,ao:10000");
+    for (const char* builder : {"sah", "embree-high", "sbvh"}) {
+      const Bvh bvh = build(tris, builder, {});
+      for (std::uint32_t width : {4u, 8u})
+        ref.expect_agreement(collapse(bvh, {.width = width}), tris,
+                             fmt::format("{} {} BVH{}", spec, builder, width));
+    }
+  }
 }
 
 TEST(EmbreeAgreement, SponzaWithZeroAreaTrianglesKept) {

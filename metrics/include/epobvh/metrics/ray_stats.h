@@ -7,6 +7,7 @@
 
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/cost.h"
+#include "epobvh/core/wide_bvh.h"
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/trace.h"
 
@@ -46,6 +47,9 @@ struct TraceReport {
 
 // Traces every set with the counting kernel and, if asked, with Embree on the same rays.
 TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                              const std::vector<RaySet>& sets, const TraceOptions& options);
+// The same with the wide kernel (wide_traversal.h).
+TraceReport measure_traversal(const WideBvh& wide, const std::vector<Triangle>& triangles,
                               const std::vector<RaySet>& sets, const TraceOptions& options);
 
 }  // namespace epobvh

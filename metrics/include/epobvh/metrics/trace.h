@@ -6,6 +6,7 @@
 
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/traversal.h"
+#include "epobvh/metrics/wide_traversal.h"
 
 namespace epobvh {
 
@@ -21,6 +22,7 @@ struct TraceCounts {
 // Closest-hit for primary and diffuse sets, any-hit for ao. Uses the threads the caller allows
 // (ThreadLimit).
 TraceCounts trace(const Traverser& tree, const RaySet& rays);
+TraceCounts trace(const WideTraverser& tree, const RaySet& rays);
 
 // Per-ray measured cost m = c_t * inner + c_i * tris, e.g. for a heat map.
 std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost);

@@ -3,6 +3,7 @@
 #include "commands.h"
 #include "common.h"
 #include "epobvh/builder/build.h"
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "json.h"
 
@@ -42,6 +43,8 @@ void add_compare_command(CLI::App& app) {
         "| scene | triangles | builder | SAH | EPO | p({}) | nodes | leaves | references | "
         "build s |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n",
         mo.alpha);
+    if (args->build.width > 2)
+      throw InputError("compare measures binary trees; measure a wide one with metrics --width");
     for (const std::string& spec : args->scenes) {
       const Scene scene = load(spec, args->load);
       for (const std::string& b : args->builders) {

@@ -4,6 +4,7 @@
 #include "common.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/metrics/sah.h"
+#include "epobvh/metrics/wide_metrics.h"
 #include "json.h"
 
 namespace epobvh::cli {
@@ -25,6 +26,12 @@ void add_info_command(CLI::App& app) {
     fmt::print("built by     {}\n", f.builder);
     fmt::print("scene        {} triangles, fingerprint {:016x}\n", f.bvh.triangle_count,
                f.scene_fingerprint);
+    // A wide file's `bvh` is its binary expansion: the wide counts and SAH are the tree's own.
+    if (f.wide) {
+      const WideTreeStats w = wide_tree_stats(*f.wide, cost);
+      fmt::print("wide         BVH{}: {} nodes, {:.2f} children per node, {} leaves, SAH {:.4f}\n",
+                 f.wide->width, w.nodes, w.mean_children, w.leaves, w.sah);
+    }
     fmt::print("nodes        {} ({} inner, {} leaves)\n", st.nodes, st.inner, st.leaves);
     fmt::print("references   {} ({:.3f} per triangle)\n", st.refs,
                double(st.refs) / f.bvh.triangle_count);
@@ -35,11 +42,14 @@ void add_info_command(CLI::App& app) {
       if (st.leaf_sizes[k]) fmt::print(" {}:{}", k, st.leaf_sizes[k]);
     fmt::print("\n");
     if (!args->json.empty())
-      write_json(args->json, {{"bvh_file", args->path},
-                              {"description", f.builder},
-                              {"scene_fingerprint", fmt::format("{:016x}", f.scene_fingerprint)},
-                              {"triangles", f.bvh.triangle_count},
-                              {"tree", to_json(st)}});
+      write_json(args->json,
+                 {{"bvh_file", args->path},
+                  {"description", f.builder},
+                  {"scene_fingerprint", fmt::format("{:016x}", f.scene_fingerprint)},
+                  {"triangles", f.bvh.triangle_count},
+                  {"tree", to_json(st)},
+                  {"wide", f.wide ? to_json(wide_tree_stats(*f.wide, cost), f.wide->width)
+                                  : nlohmann::json()}});
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/metrics/predictor.h"
 #include "json.h"
@@ -30,6 +31,32 @@ void print_report(const Scene& scene, const Tree& tree, const MetricsReport& r,
   for (const EpoNode& n : r.epo.worst)
     fmt::print("  {:>9} {:>4} {:5} {:8.3f} {:12.6g} {:8.4f}\n", n.node, n.depth,
                n.leaf ? "leaf" : "inner", n.c_n, n.area, n.contribution);
+}
+
+// The wide tree's SAH, EPO and predictor (docs/metrics.md, "Wide trees"): the same report without
+// the per-depth and worst-node detail, which is the binary kernel's.
+nlohmann::json wide_report(const Scene& scene, const Tree& tree, const MetricsOptions& mo) {
+  const WideBvh& w = *tree.wide;
+  const WideTreeStats st = wide_tree_stats(w, mo.cost);
+  const WideEpoResult e = staged("measuring the wide SAH and exact EPO",
+                                 [&] { return wide_epo(w, scene.triangles, mo.cost); });
+  const double p = predictor(st.sah, e.epo, mo.alpha);
+  fmt::print("scene        {} ({} triangles)\n", scene.name, scene.triangles.size());
+  fmt::print("tree         {}\n", tree.description);
+  fmt::print(
+      "nodes        BVH{}: {} nodes, {:.2f} children per node, {} leaves, {} references, "
+      "max depth {}\n",
+      w.width, st.nodes, st.mean_children, st.leaves, st.refs, st.max_depth);
+  if (tree.build_seconds > 0) fmt::print("build time   {:.3f} s\n", tree.build_seconds);
+  fmt::print("SAH          {:.4f}  (c_t {}, c_i {})\n", st.sah, mo.cost.c_t, mo.cost.c_i);
+  fmt::print("EPO          {:.4f}  (inner nodes {:.4f}, leaves {:.4f})\n", e.epo, e.inner,
+             e.leaves);
+  fmt::print("predictor    p({}) = (1 - alpha) SAH + alpha EPO = {:.4f}\n", mo.alpha, p);
+  nlohmann::json j = to_json(st, w.width);
+  j["epo"] = to_json(e);
+  j["alpha"] = mo.alpha;
+  j["predictor"] = p;
+  return j;
 }
 
 }  // namespace
@@ -67,21 +94,32 @@ void add_metrics_command(CLI::App& app) {
     mo.cost = args->build.cost;
     mo.alpha = args->alpha.value_or(default_alpha);
     mo.worst = args->worst;
-    const MetricsReport r = staged("measuring SAH and exact EPO",
-                                   [&] { return metrics_report(tree.bvh, scene.triangles, mo); });
-    print_report(scene, tree, r, mo.cost);
-    if (!args->breakdown.empty()) write_epo_breakdown(args->breakdown, tree.bvh, r.epo);
+    if (tree.wide && !args->breakdown.empty())
+      throw InputError(
+          "--epo-breakdown lists binary nodes; it has no wide form (leave out --width)");
+    nlohmann::json metrics;
+    if (tree.wide) {
+      metrics = wide_report(scene, tree, mo);
+    } else {
+      const MetricsReport r = staged("measuring SAH and exact EPO",
+                                     [&] { return metrics_report(tree.bvh, scene.triangles, mo); });
+      print_report(scene, tree, r, mo.cost);
+      if (!args->breakdown.empty()) write_epo_breakdown(args->breakdown, tree.bvh, r.epo);
+      metrics = to_json(r);
+    }
 
     std::vector<RayTypeStats> measured;
     if (trace_rays) {
       const auto sets = ray_sets(scene, args->rays, args->build.seed);
       TraceOptions to{mo.cost, args->build.threads, !args->rays.no_embree};
-      measured = staged(
-          "tracing", [&] { return measure_traversal(tree.bvh, scene.triangles, sets, to).sets; });
+      measured = staged("tracing", [&] {
+        return (tree.wide ? measure_traversal(*tree.wide, scene.triangles, sets, to)
+                          : measure_traversal(tree.bvh, scene.triangles, sets, to))
+            .sets;
+      });
       print_ray_stats(measured);
     }
     if (args->json.empty()) return;
-    const nlohmann::json metrics = to_json(r);
     write_json(args->json, {{"scene", to_json(scene, summarize(scene))},
                             {"tree",
                              {{"description", tree.description},

@@ -142,6 +142,9 @@ void add_optimize_command(CLI::App& app) {
   cmd->callback([args] {
     const Scene scene = load(args->spec, args->load);
     const Tree tree = get_tree(scene, "", args->bvh, args->build);
+    if (tree.wide)
+      throw InputError(fmt::format("{}: a BVH{}; optimize reinserts nodes of binary trees",
+                                   args->bvh, tree.wide->width));
     if (!args->alpha_from.empty())
       args->build.opt_alpha = alpha_from_fit(args->alpha_from, scene.name);
     ReinsertionOptions o = reinsertion_options(args->build);

@@ -21,8 +21,10 @@ struct Traced {
 Traced trace_tree(Tree tree, const Scene& scene, const std::vector<RaySet>& sets,
                   const TraceOptions& to) {
   Traced t{std::move(tree), {}};
-  t.report = staged("tracing " + t.tree.description,
-                    [&] { return measure_traversal(t.tree.bvh, scene.triangles, sets, to); });
+  t.report = staged("tracing " + t.tree.description, [&] {
+    return t.tree.wide ? measure_traversal(*t.tree.wide, scene.triangles, sets, to)
+                       : measure_traversal(t.tree.bvh, scene.triangles, sets, to);
+  });
   return t;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/collapse.h"
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/error.h"
@@ -273,6 +274,7 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
       fmt::print(stderr, "epobvh: warning: {}\n", w);
     Stage s("building " + builder);
     t.bvh = build(scene.triangles, builder, o);
+    if (o.width > 2) t.wide = collapse(t.bvh, collapse_options(o));
     t.build_seconds = s.seconds();
     t.description = describe(builder, o);
     t.builder = builder;
@@ -282,6 +284,7 @@ Tree get_tree(const Scene& scene, const std::string& builder, const std::string&
   BvhFile f = staged("reading " + bvh_path, [&] { return read_bvh(bvh_path); });
   check_bvh_for(f, bvh_path, scene);
   t.bvh = std::move(f.bvh);
+  t.wide = std::move(f.wide);
   t.description = f.builder;
   if (auto d = parse_description(f.builder)) {
     t.builder = d->first;

@@ -19,6 +19,7 @@
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/scene.h"
 #include "epobvh/core/scene_io.h"
+#include "epobvh/core/wide_bvh.h"
 
 namespace epobvh::cli {
 
@@ -103,12 +104,15 @@ Scene load(const std::string& spec, const LoadOptions& o);
 // scene (same fingerprint) and to pass the validator.
 struct Tree {
   Bvh bvh;
+  // With --width 4 or 8, or from a wide .bvh file: the wide tree, which the commands measure
+  // instead; `bvh` is then the binary tree it was collapsed from (or, read, its expansion).
+  std::optional<WideBvh> wide;
   std::string description;  // builder and options, or the file and the builder it records
   // The builder and options that made it: given, or read back from a file's description (empty
   // where a description does not parse, as one written by another program).
   std::string builder;
   std::optional<BuildOptions> options;
-  double build_seconds = 0;  // 0 when read from a file
+  double build_seconds = 0;  // 0 when read from a file; with the collapse
 };
 Tree get_tree(const Scene& scene, const std::string& builder, const std::string& bvh_path,
               const BuildOptions& o);

@@ -14,6 +14,8 @@ namespace epobvh {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SahDepth, inner, leaves)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TreeStats, sah, nodes, inner, leaves, refs, max_depth,
                                    mean_leaf_depth, leaf_sizes, sah_by_depth)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(WideTreeStats, sah, nodes, leaves, refs, mean_children,
+                                   max_depth, mean_leaf_depth, leaf_sizes)
 
 }  // namespace epobvh
 
@@ -45,6 +47,17 @@ nlohmann::json to_json(const BuildOptions& options) {
 }
 
 nlohmann::json to_json(const TreeStats& st) { return nlohmann::json(st); }
+
+nlohmann::json to_json(const WideTreeStats& st, std::uint32_t width) {
+  nlohmann::json j(st);
+  j["width"] = width;
+  return j;
+}
+
+nlohmann::json to_json(const WideEpoResult& e) {
+  return {
+      {"epo", e.epo}, {"inner", e.inner}, {"leaves", e.leaves}, {"surface_area", e.surface_area}};
+}
 
 nlohmann::json to_json(const MetricsReport& r) {
   nlohmann::json j = to_json(r.stats);

@@ -164,4 +164,8 @@ WideBvh collapse(const Bvh& bvh, const CollapseOptions& o) {
   return out;
 }
 
+CollapseOptions collapse_options(const BuildOptions& o) {
+  return {std::uint32_t(o.width), std::uint32_t(o.wide_max_leaf), o.cost};
+}
+
 }  // namespace epobvh

@@ -141,6 +141,14 @@ bool presplitting(std::string_view builder, const BuildOptions& o) {
   return epo_cost(builder, o) && o.presplit_budget > 0;
 }
 bool scoring_epo(std::string_view, const BuildOptions& o) { return o.opt_alpha > 0; }
+bool wide(std::string_view, const BuildOptions& o) { return o.width > 2; }
+
+// The width: one of its values, and part of a tree's description only when it is not binary.
+BuildOption width_row(BuildOption r) {
+  r.values = {2, 4, 8};
+  r.matters = wide;
+  return r;
+}
 
 const Builders all = {"all"};
 // Every builder with the +opt suffix.
@@ -237,6 +245,12 @@ std::vector<BuildOption> rows() {
               "first"),
       when(scoring_epo, integer("opt_candidates", &O::opt_candidates, {1, 1024}, optimized,
                                 "positions of least SAH per move whose exact p is compared")),
+      width_row(integer("width", &O::width, {2, 8}, all,
+                        "2: the binary tree; 4 or 8: it collapsed into a BVH4 or BVH8 by the "
+                        "SAH-optimal programme of Ylitie et al. 2017")),
+      when(wide, integer("wide_max_leaf", &O::wide_max_leaf, {1, 32}, all,
+                         "largest leaf of the wide tree that merges binary leaves, in references "
+                         "(a binary leaf is kept whole at any size)")),
       set_in(ConfigTable::none,
              integer("threads", &O::threads, {0, 65536, false, "all cores"}, {},
                      "worker threads; every tree and result is the same for every value")),
@@ -380,6 +394,8 @@ OptionValue BuildOption::parse(std::string_view s) const {
 }
 
 bool BuildOption::in_range(double v) const {
+  if (!values.empty())
+    return std::find(values.begin(), values.end(), v) != values.end() && within(range, v);
   return std::isfinite(v) && ((!range.zero_means.empty() && v == 0) || within(range, v));
 }
 
@@ -392,6 +408,7 @@ std::string BuildOption::kind_requirement() const {
 std::string BuildOption::requirement() const {
   if (kind == OptionKind::flag) return "must be true or false";
   if (kind == OptionKind::choice) return fmt::format("must be one of {}", fmt::join(choices, ", "));
+  if (!values.empty()) return fmt::format("must be one of {}", fmt::join(values, ", "));
   const std::string in = bounds_text(range);
   if (range.zero_means.empty()) return "must be " + in;
   if (!within(range, 0)) return fmt::format("must be 0 ({}) or {}", range.zero_means, in);
@@ -466,6 +483,7 @@ std::string_view condition(const BuildOption& row, std::string_view builder,
   if (row.matters == spatial) return "spatial splits (--spatial-splits, or the sbvh builder)";
   if (row.matters == presplitting) return "a pre-split budget (--presplit-budget > 0)";
   if (row.matters == scoring_epo) return "EPO in the optimised objective (--opt-alpha > 0)";
+  if (row.matters == wide) return "a wide tree (--width 4 or 8)";
   return "other options";
 }
 
@@ -473,6 +491,8 @@ std::string_view condition(const BuildOption& row, std::string_view builder,
 
 std::string unused_reason(const BuildOption& row, std::string_view builder, const BuildOptions& o) {
   if (row.config == ConfigTable::costs || row.builders.empty()) return "";
+  // --width 2 asks for the binary tree, which every builder makes.
+  if (row.matters == wide && !row.values.empty()) return "";
   if (!row.used_by(builder))
     return fmt::format("the {} builder does not use it (used by: {})", builder,
                        row.builders_text());

@@ -29,6 +29,7 @@ WideTreeStats wide_tree_stats(const WideBvh& wide, const CostConstants& cost) {
   s.refs = wide.refs.size();
   std::vector<std::uint32_t> depth(wide.nodes.size(), 0);
   std::uint64_t slots = 0;
+  double depth_sum = 0;
   for (std::uint32_t i = 0; i < wide.nodes.size(); ++i) {
     const WideNode& n = wide.nodes[i];
     for (std::uint32_t k = 0; k < n.slots(); ++k, ++slots) {
@@ -37,12 +38,14 @@ WideTreeStats wide_tree_stats(const WideBvh& wide, const CostConstants& cost) {
         continue;
       }
       ++s.leaves;
+      depth_sum += depth[i] + 1;
       s.max_depth = std::max(s.max_depth, depth[i] + 1);
       if (s.leaf_sizes.size() <= n.count[k]) s.leaf_sizes.resize(n.count[k] + 1, 0);
       ++s.leaf_sizes[n.count[k]];
     }
   }
   s.mean_children = double(slots) / double(s.nodes);
+  s.mean_leaf_depth = depth_sum / double(s.leaves);
   return s;
 }
 

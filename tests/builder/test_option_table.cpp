@@ -92,6 +92,8 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"opt_alpha", num(d.opt_alpha)},
       {"opt_iterations", std::to_string(d.opt_iterations)},
       {"opt_candidates", std::to_string(d.opt_candidates)},
+      {"width", std::to_string(d.width)},
+      {"wide_max_leaf", std::to_string(d.wide_max_leaf)},
       {"threads", std::to_string(d.threads)},
       {"seed", std::to_string(d.seed)},
   };

@@ -13,7 +13,8 @@
 namespace epobvh::test {
 
 // A valid value other than the default, as text() writes it: the next choice, true, the default
-// plus one for an integer, a number halfway from the default to the top of the range.
+// plus one for an integer (the next of its values where it has a list), a number halfway from the
+// default to the top of the range.
 inline std::string other_value(const BuildOption& row) {
   const BuildOptions d;
   if (row.kind == OptionKind::flag) return "true";
@@ -22,6 +23,8 @@ inline std::string other_value(const BuildOption& row) {
       if (c != row.text(d)) return std::string(c);
   }
   const double x = to_number(row.get(d));
+  for (std::int64_t v : row.values)
+    if (double(v) > x) return fmt::format("{}", v);
   if (row.kind == OptionKind::integer) return fmt::format("{}", std::int64_t(x) + 1);
   const double top = std::isfinite(row.range.max) ? row.range.max : 2 * x + 2;
   return fmt::format("{}", (x + top) / 2);

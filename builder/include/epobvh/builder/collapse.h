@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "epobvh/builder/options.h"
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/cost.h"
 #include "epobvh/core/wide_bvh.h"
@@ -32,5 +33,7 @@ struct CollapseOptions {
 // for a width other than 4 or 8, a max_leaf of 0 or a binary tree that is not a proper tree.
 WideBvh collapse(const Bvh& bvh, const CollapseOptions& options);
 
+// The collapse the build options ask for (width, wide_max_leaf, ct, ci); width must be 4 or 8.
+CollapseOptions collapse_options(const BuildOptions& options);
 
 }  // namespace epobvh

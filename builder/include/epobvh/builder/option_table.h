@@ -50,6 +50,8 @@ struct BuildOption {
   OptionKind kind = OptionKind::number;
   OptionRange range = {};                      // integer and number
   std::vector<std::string_view> choices = {};  // choice
+  // Not empty: an integer that takes only these values (the width: 2, 4, 8), within `range`.
+  std::vector<std::int64_t> values = {};
   // The builders whose trees it changes: names, or "all"; none for threads and the seed.
   std::vector<std::string_view> builders = {};
   // Whether the option matters to this builder with these options (spatial_price only with
@@ -80,7 +82,8 @@ struct BuildOption {
   bool in_range(double v) const;
   // "must be an integer", "must be a number", or requirement() for flags and choices.
   std::string kind_requirement() const;
-  // What a valid value is, for messages and docs: "must be in [1, 32]", "must be one of a, b".
+  // What a valid value is, for messages and docs: "must be in [1, 32]", "must be one of a, b"
+  // (of the choices or the values).
   std::string requirement() const;
   // requirement() for the value `v` that failed it: "must be finite and > 0" for NaN or inf.
   std::string requirement_for(double v) const;

@@ -50,6 +50,10 @@ struct BuildOptions {
   double opt_alpha = 0.5;
   int opt_iterations = 8;
   int opt_candidates = 4;
+  // The tree's width: 2, the binary tree; 4 or 8, the binary tree collapsed into a BVH4 or BVH8
+  // (builder/collapse.h) whose leaves merge binary leaves up to wide_max_leaf references.
+  int width = 2;
+  int wide_max_leaf = 4;
   int threads = 0;         // 0 = all cores; trees are identical for every value
   std::uint64_t seed = 1;  // of the rays: no builder is random
 };

@@ -20,8 +20,9 @@ struct WideTreeStats {
   double sah = 0;
   std::uint64_t nodes = 0;  // wide inner nodes
   std::uint64_t leaves = 0, refs = 0;
-  double mean_children = 0;               // used slots per node
-  std::uint32_t max_depth = 0;            // of a leaf; the root's children are at depth 1
+  double mean_children = 0;     // used slots per node
+  std::uint32_t max_depth = 0;  // of a leaf; the root's children are at depth 1
+  double mean_leaf_depth = 0;
   std::vector<std::uint64_t> leaf_sizes;  // leaf_sizes[k]: leaves of k references
 };
 // Throws InputError unless `wide` is a proper wide tree.

@@ -361,8 +361,11 @@ std::string TreeSpec::canonical() const {
   // Resolved: an `auto` and the value it stands for give one tree, and so one cell.
   const BuildOptions o = resolved(options);
   std::string s = "builder=" + builder;
+  // A row that does not matter here is left out even where it is not refused: width 2, the
+  // binary tree every cell had before there were wide ones, keeps their keys.
   for (const BuildOption* row : recorded_options())
-    if (unused_reason(*row, builder, o).empty()) s += fmt::format(";{}={}", row->key, row->text(o));
+    if (unused_reason(*row, builder, o).empty() && (!row->matters || row->matters(builder, o)))
+      s += fmt::format(";{}={}", row->key, row->text(o));
   return s;
 }
 

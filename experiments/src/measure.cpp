@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <type_traits>
 
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/camera.h"
@@ -18,6 +19,8 @@
 #include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/trace.h"
+#include "epobvh/metrics/wide_metrics.h"
+#include "epobvh/metrics/wide_traversal.h"
 
 namespace epobvh {
 
@@ -130,6 +133,33 @@ const Scene& SceneBench::scene() const { return impl_->scene; }
 double SceneBench::prepare_seconds() const { return impl_->prepare_seconds; }
 const std::vector<std::string>& SceneBench::notes() const { return impl_->notes; }
 
+namespace {
+
+template <typename Tree>
+void measure_rays(const Tree& tree, const std::vector<RaySet>& rays,
+                  const std::vector<RaySetEntry>& entries,
+                  const std::vector<EmbreeReference::Result>& embree, const CostConstants& cost,
+                  TreeMeasurement& m) {
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const TraceCounts counts = trace(tree, rays[i]);
+    const RayTypeStats s = ray_stats(rays[i], counts, cost);
+    RaySetMeasurement r;
+    r.set = entries[i];
+    r.nodes_per_ray = s.mean_inner;
+    r.tris_per_ray = s.mean_tris;
+    r.leaves_per_ray = s.mean_leaves;
+    r.m_mean = s.mean_cost;
+    r.m_stddev = s.stddev_cost;
+    r.lcv = s.lcv;
+    r.hit_rate = s.rays ? double(s.hits) / double(s.rays) : 0;
+    r.embree_agreement = agreement(rays[i], counts, embree[i]);
+    r.trace_seconds = counts.seconds;
+    m.rays.push_back(r);
+  }
+}
+
+}  // namespace
+
 TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
   const Impl& b = *impl_;
   TreeMeasurement m;
@@ -140,24 +170,26 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
   eo.worst = 0;
   m.epo = epo(bvh, b.scene.triangles, eo).epo;
   m.epo_seconds = since(epo_start);
+  measure_rays(Traverser(bvh, b.scene.triangles), b.rays, b.entries, b.embree, b.cost, m);
+  return m;
+}
 
-  const Traverser tree(bvh, b.scene.triangles);
-  for (std::size_t i = 0; i < b.rays.size(); ++i) {
-    const TraceCounts counts = trace(tree, b.rays[i]);
-    const RayTypeStats s = ray_stats(b.rays[i], counts, b.cost);
-    RaySetMeasurement r;
-    r.set = b.entries[i];
-    r.nodes_per_ray = s.mean_inner;
-    r.tris_per_ray = s.mean_tris;
-    r.leaves_per_ray = s.mean_leaves;
-    r.m_mean = s.mean_cost;
-    r.m_stddev = s.stddev_cost;
-    r.lcv = s.lcv;
-    r.hit_rate = s.rays ? double(s.hits) / double(s.rays) : 0;
-    r.embree_agreement = agreement(b.rays[i], counts, b.embree[i]);
-    r.trace_seconds = counts.seconds;
-    m.rays.push_back(r);
-  }
+TreeMeasurement SceneBench::measure(const WideBvh& wide) const {
+  const Impl& b = *impl_;
+  TreeMeasurement m;
+  const WideTreeStats st = wide_tree_stats(wide, b.cost);
+  m.stats.sah = st.sah;
+  m.stats.inner = st.nodes;
+  m.stats.leaves = st.leaves;
+  m.stats.nodes = st.nodes + st.leaves;
+  m.stats.refs = st.refs;
+  m.stats.max_depth = st.max_depth;
+  m.stats.mean_leaf_depth = st.mean_leaf_depth;
+  m.stats.leaf_sizes = st.leaf_sizes;
+  const auto epo_start = Clock::now();
+  m.epo = wide_epo(wide, b.scene.triangles, b.cost).epo;
+  m.epo_seconds = since(epo_start);
+  measure_rays(WideTraverser(wide, b.scene.triangles), b.rays, b.entries, b.embree, b.cost, m);
   return m;
 }
 
@@ -168,7 +200,9 @@ std::vector<std::string> save_scene_rays(const Scene& scene, const std::vector<R
   return notes;
 }
 
-Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
+template <typename Layout>
+Heatmap SceneBench::heatmap_of(const Layout& layout, int width, int height) const {
+  using Tree = std::conditional_t<std::is_same_v<Layout, WideBvh>, WideTraverser, Traverser>;
   const Impl& b = *impl_;
   RaySetSpec spec;
   spec.kind = RayKind::primary;
@@ -176,12 +210,19 @@ Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
   spec.height = std::uint32_t(height);
   spec.count = spec.width * std::uint64_t(spec.height);
   const RaySet rays = generate_rays(b.scene.triangles, spec, ray_options(b.scene, b.camera, 1));
-  const Traverser tree(bvh, b.scene.triangles);
+  const Tree tree(layout, b.scene.triangles);
   Heatmap h;
   h.width = width;
   h.height = height;
   h.cost = ray_costs(trace(tree, rays), b.cost);
   return h;
+}
+
+Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
+  return heatmap_of(bvh, width, height);
+}
+Heatmap SceneBench::heatmap(const WideBvh& wide, int width, int height) const {
+  return heatmap_of(wide, width, height);
 }
 
 }  // namespace epobvh

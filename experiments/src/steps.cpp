@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/collapse.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/experiments/heatmap_file.h"
@@ -210,16 +212,19 @@ nlohmann::ordered_json compute_cell(const ExperimentConfig& config, const SceneE
   options.threads = threads;
   const auto start = Clock::now();
   const Bvh bvh = build(bench.scene().triangles, tree.builder, options);
+  std::optional<WideBvh> wide;
+  if (options.width > 2) wide = collapse(bvh, collapse_options(options));
   const double build_seconds = since(start);
-  const TreeMeasurement m = bench.measure(bvh);
+  const TreeMeasurement m = wide ? bench.measure(*wide) : bench.measure(bvh);
 
   nlohmann::ordered_json cell;
   cell["scene"] = entry.name;
   cell["tree"] = tree.label;
-  cell["topology_hash"] = fmt::format("{:016x}", topology_hash(bvh));
+  cell["topology_hash"] = fmt::format("{:016x}", wide ? topology_hash(*wide) : topology_hash(bvh));
   cell["rows"] = result_rows(entry, bench.scene(), tree, build_seconds, m);
   if (rendered(config, tree)) {
-    const Heatmap h = bench.heatmap(bvh, config.heatmap.width, config.heatmap.height);
+    const Heatmap h = wide ? bench.heatmap(*wide, config.heatmap.width, config.heatmap.height)
+                           : bench.heatmap(bvh, config.heatmap.width, config.heatmap.height);
     const std::string file = fmt::format("heatmaps/{}.npy", cell_id(tree.label + entry.name));
     write_heatmap_npy(out_dir + "/" + file, h);
     cell["heatmap"] = file;

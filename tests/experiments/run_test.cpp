@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/collapse.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/experiments/config.h"
@@ -23,6 +24,7 @@
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/sah.h"
 #include "epobvh/metrics/trace.h"
+#include "epobvh/metrics/wide_metrics.h"
 #include "test_support.h"
 
 namespace epobvh {
@@ -152,6 +154,48 @@ TEST(ExperimentRun, RowsColumnsAndValuesEqualDirectCalls) {
         EXPECT_GT(row["embree_agreement"].get<double>(), 0.99);
       }
     }
+  }
+}
+
+// `width` is a grid key: the BVH4 and BVH8 rows are the collapsed trees' wide metrics and counts.
+TEST(ExperimentRun, WidthRowsMeasureTheCollapsedTree) {
+  const char* config = R"(
+[[scene]]
+spec = "builtin:room?tris=400&seed=2"
+
+[[rays]]
+type = "diffuse"
+count = 400
+seed = 3
+
+[[builder]]
+name = "sah"
+width = [2, 4, 8]
+)";
+  test::TempDir dir;
+  run_experiment(parse_config_text(config, "wide.toml"), dir.file("out"),
+                 {.threads = 2, .progress = nullptr});
+  const nlohmann::json rows = read_json(dir.file("out") + "/results.json");
+  ASSERT_EQ(rows.size(), 3u);
+  const Scene scene = load_scene("builtin:room?tris=400&seed=2");
+  RayOptions ro;
+  ro.seed = 3;
+  const RaySet set = generate_rays(scene.triangles, parse_ray_spec("diffuse:400").front(), ro);
+  const Bvh bvh = build(scene.triangles, "sah", {});
+  EXPECT_EQ(rows[0]["tree"], "sah width=2");
+  EXPECT_EQ(rows[0]["sah"].get<double>(), sah(bvh, {}));
+  for (int k = 1; k < 3; ++k) {
+    SCOPED_TRACE(rows[k].dump());
+    const std::uint32_t width = k == 1 ? 4 : 8;
+    EXPECT_EQ(rows[k]["width"], width);
+    const WideBvh w = collapse(bvh, {.width = width});
+    EXPECT_EQ(rows[k]["sah"].get<double>(), wide_sah(w, {}));
+    EXPECT_EQ(rows[k]["epo"].get<double>(), wide_epo(w, scene.triangles, {}).epo);
+    const RayTypeStats st = ray_stats(set, trace(WideTraverser(w, scene.triangles), set), {});
+    EXPECT_EQ(rows[k]["nodes_per_ray"].get<double>(), st.mean_inner);
+    EXPECT_EQ(rows[k]["m_mean"].get<double>(), st.mean_cost);
+    EXPECT_LT(st.mean_inner, rows[0]["nodes_per_ray"].get<double>());
+    EXPECT_EQ(rows[k]["embree_agreement"].get<double>(), 1.0);
   }
 }
 

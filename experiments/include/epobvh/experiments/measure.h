@@ -12,6 +12,7 @@
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/cost.h"
 #include "epobvh/core/scene.h"
+#include "epobvh/core/wide_bvh.h"
 #include "epobvh/experiments/config.h"
 #include "epobvh/metrics/sah.h"
 
@@ -62,9 +63,15 @@ class SceneBench {
   // Why saved rays were not used ("OUT/rays/.../rays.bin: byte N: checksum mismatch ...").
   const std::vector<std::string>& notes() const;
   TreeMeasurement measure(const Bvh& bvh) const;
+  // A wide tree (config key `width`): the wide SAH and EPO (wide_metrics.h), `inner` its wide
+  // nodes, `nodes` those and its leaves, and the wide kernel's counts.
+  TreeMeasurement measure(const WideBvh& wide) const;
   Heatmap heatmap(const Bvh& bvh, int width, int height) const;
+  Heatmap heatmap(const WideBvh& wide, int width, int height) const;
 
  private:
+  template <typename Layout>
+  Heatmap heatmap_of(const Layout& layout, int width, int height) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

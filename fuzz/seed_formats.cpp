@@ -1,10 +1,13 @@
 // Seeds of our own binary formats, written by the library's writers, and of the text parsers,
 // after the tests' strings and the shipped configs.
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/collapse.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/rays.h"
@@ -60,12 +63,21 @@ Corpus binary_seeds(const std::string& target) {
   const Scene scene = load_scene("builtin:room?tris=200&seed=1");
   const std::string tmp = (std::filesystem::temp_directory_path() / "epobvh_seed.bin").string();
   if (target == "bvh") {
-    BuildOptions options;
-    write_bvh(tmp, {build(scene.triangles, "sah", options), fingerprint(scene.triangles), "sah"});
-  } else {
-    const auto specs = parse_ray_spec("diffuse:20,primary:4x3,ao:10");
-    write_rays(tmp, {fingerprint(scene.triangles), generate_rays(scene.triangles, specs, {})});
+    // A binary tree (version 1) and its BVH4 and BVH8 (version 2).
+    const Bvh bvh = build(scene.triangles, "sah", {});
+    Corpus c;
+    for (std::uint32_t width : {2u, 4u, 8u}) {
+      BvhFile f{bvh, fingerprint(scene.triangles), "sah"};
+      if (width > 2) f.wide = collapse(bvh, {.width = width});
+      write_bvh(tmp, f);
+      c.emplace(fmt::format("{}{}", target, width > 2 ? fmt::format("_w{}", width) : ""),
+                file_bytes(tmp));
+    }
+    std::filesystem::remove(tmp);
+    return c;
   }
+  const auto specs = parse_ray_spec("diffuse:20,primary:4x3,ao:10");
+  write_rays(tmp, {fingerprint(scene.triangles), generate_rays(scene.triangles, specs, {})});
   Corpus c{{target, file_bytes(tmp)}};
   std::filesystem::remove(tmp);
   return c;

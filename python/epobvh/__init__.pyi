@@ -41,7 +41,8 @@ def load_scene(spec: str, *, keep_degenerate: bool = False) -> Scene: ...
 def builtin_scene_kinds() -> list[str]: ...
 
 class Tree:
-    """A binary BVH: nodes in depth-first order, the root first."""
+    """A binary BVH (nodes in depth-first order, the root first), or with width 4 or 8 a BVH4 or
+    BVH8 (wide_nodes) with its binary expansion as nodes and refs."""
 
     @property
     def builder(self) -> str: ...
@@ -57,6 +58,20 @@ class Tree:
         """Read-only view, dtype lo (3 f4), hi (3 f4), index u4, count u4 (count 0: inner)."""
     @property
     def refs(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def width(self) -> int:
+        """2 for a binary tree, 4 or 8 for a wide one."""
+    @property
+    def wide_nodes(self) -> np.ndarray | None:
+        """Read-only view, dtype lo (3, 8 f4), hi (3, 8 f4), child (8 u4), count (8 u4): per node
+        the slots' boxes (axis, slot), then an inner child's node index (count 0) or a leaf's
+        first reference (count > 0); unused slots (all past the width) have child 0xffffffff and
+        count 0. None for a binary tree."""
+    @property
+    def wide_refs(self) -> npt.NDArray[np.uint32] | None: ...
+    @property
+    def wide_bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]] | None:
+        """The root's box (lo, hi); None for a binary tree."""
     @property
     def topology_hash(self) -> int: ...
     def validate(self, scene: Scene) -> list[str]: ...
@@ -88,6 +103,8 @@ def build(
     opt_alpha: float = ...,
     opt_iterations: int = ...,
     opt_candidates: int = ...,
+    width: int = ...,
+    wide_max_leaf: int = ...,
     threads: int = ...,
     seed: int = ...,
 ) -> Tree:
@@ -97,7 +114,13 @@ def load_bvh(path: str, scene: Scene | None = None) -> Tree: ...
 def builders() -> list[tuple[str, str]]: ...
 def build_options() -> list[dict[str, str]]: ...
 def sah(tree: Tree, *, ct: float = 1.2, ci: float = 1.0) -> float: ...
-def tree_stats(tree: Tree, *, ct: float = 1.2, ci: float = 1.0) -> dict[str, Any]: ...
+def tree_stats(tree: Tree, *, ct: float = 1.2, ci: float = 1.0) -> dict[str, Any]:
+    """A wide tree's: sah, width, nodes, leaves, refs, mean_children, max_depth, leaf_sizes."""
+
+def wide_epo(
+    scene: Scene, tree: Tree, *, ct: float = 1.2, ci: float = 1.0, threads: int = 0
+) -> dict[str, float]:
+    """Exact EPO of a wide tree: epo, inner, leaves, surface_area (epo() is binary only)."""
 
 class EpoResult:
     """Exact EPO and its terms; the per-node arrays are by node index."""

@@ -6,22 +6,27 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "epobvh/core/bvh.h"
 #include "epobvh/core/scene.h"
+#include "epobvh/core/wide_bvh.h"
 
 namespace epobvh::python {
 
 namespace py = pybind11;
 
 // A tree and what made it; `description` is the CLI's (describe(), option_table.h).
+// With width=4 or 8 (or read from a wide .bvh file) `wide` is the tree the metrics measure, and
+// `bvh` its binary expansion (expand_to_binary), as read_bvh() gives it for a wide file.
 struct Tree {
   Bvh bvh;
   std::string builder;
   std::string description;
   std::uint64_t scene_fingerprint = 0;
+  std::optional<WideBvh> wide;
 };
 
 // A read-only numpy view of the items of `dtype` at `data`, keeping `owner` alive.

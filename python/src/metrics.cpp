@@ -13,6 +13,7 @@
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/sah.h"
 #include "epobvh/metrics/trace.h"
+#include "epobvh/metrics/wide_metrics.h"
 
 namespace epobvh::python {
 
@@ -43,6 +44,8 @@ struct Epo {
 
 Epo run_epo(const Scene& scene, const Tree& tree, double ct, double ci, int threads) {
   check_same_scene(scene, tree);
+  if (tree.wide)
+    throw InputError("epo() gives per-node terms of binary trees; use wide_epo() for a wide tree");
   py::gil_scoped_release release;
   ThreadLimit limit(threads);
   Epo e{epo(tree.bvh, scene.triangles, {{ct, ci}, 0, 0}), {}, {}};
@@ -115,8 +118,13 @@ std::vector<Traced> trace_sets(const Scene& scene, const Tree& tree,
   check_same_scene(scene, tree);
   py::gil_scoped_release release;
   ThreadLimit limit(threads);
-  const Traverser traverser(tree.bvh, scene.triangles);
   std::vector<Traced> out;
+  if (tree.wide) {
+    const WideTraverser traverser(*tree.wide, scene.triangles);
+    for (const RaySet& s : sets) out.push_back({to_string(s.kind), trace(traverser, s), {ct, ci}});
+    return out;
+  }
+  const Traverser traverser(tree.bvh, scene.triangles);
   for (const RaySet& s : sets) out.push_back({to_string(s.kind), trace(traverser, s), {ct, ci}});
   return out;
 }
@@ -158,12 +166,19 @@ void bind_metrics(py::module_& m) {
   m.def(
       "sah",
       [](const Tree& t, double ct, double ci) {
-        return sah(t.bvh, {ct, ci});
+        return t.wide ? wide_sah(*t.wide, {ct, ci}) : sah(t.bvh, {ct, ci});
       },
       py::arg("tree"), py::kw_only(), py::arg("ct") = c.c_t, py::arg("ci") = c.c_i);
   m.def(
       "tree_stats",
       [](const Tree& t, double ct, double ci) {
+        if (t.wide) {
+          const WideTreeStats w = wide_tree_stats(*t.wide, {ct, ci});
+          return py::dict(py::arg("sah") = w.sah, py::arg("width") = t.wide->width,
+                          py::arg("nodes") = w.nodes, py::arg("leaves") = w.leaves,
+                          py::arg("refs") = w.refs, py::arg("mean_children") = w.mean_children,
+                          py::arg("max_depth") = w.max_depth, py::arg("leaf_sizes") = w.leaf_sizes);
+        }
         const TreeStats s = tree_stats(t.bvh, {ct, ci});
         return py::dict(py::arg("sah") = s.sah, py::arg("nodes") = s.nodes,
                         py::arg("inner") = s.inner, py::arg("leaves") = s.leaves,
@@ -185,6 +200,22 @@ void bind_metrics(py::module_& m) {
       .def_property_readonly("contribution", [](const Epo& e) { return copy(e.contribution); })
       .def("__float__", [](const Epo& e) { return e.r.epo; })
       .def("__repr__", [](const Epo& e) { return fmt::format("<epobvh.EpoResult {}>", e.r.epo); });
+  m.def(
+      "wide_epo",
+      [](const Scene& scene, const Tree& t, double ct, double ci, int threads) {
+        check_same_scene(scene, t);
+        if (!t.wide) throw InputError("wide_epo() needs a wide tree (build with width=4 or 8)");
+        WideEpoResult r;
+        {
+          py::gil_scoped_release release;
+          ThreadLimit limit(threads);
+          r = wide_epo(*t.wide, scene.triangles, {ct, ci});
+        }
+        return py::dict(py::arg("epo") = r.epo, py::arg("inner") = r.inner,
+                        py::arg("leaves") = r.leaves, py::arg("surface_area") = r.surface_area);
+      },
+      py::arg("scene"), py::arg("tree"), py::kw_only(), py::arg("ct") = c.c_t,
+      py::arg("ci") = c.c_i, py::arg("threads") = 0);
   m.def("epo", &run_epo, py::arg("scene"), py::arg("tree"), py::kw_only(), py::arg("ct") = c.c_t,
         py::arg("ci") = c.c_i, py::arg("threads") = 0);
 

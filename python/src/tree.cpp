@@ -8,6 +8,7 @@
 
 #include "bindings.h"
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/collapse.h"
 #include "epobvh/builder/option_table.h"
 #include "epobvh/core/bvh_io.h"
 #include "epobvh/core/error.h"
@@ -47,6 +48,18 @@ py::dtype node_dtype() {
   return py::dtype::from_args(fields);
 }
 
+// WideNode's layout (wide_bvh.h): 256 bytes, lo[3][8] and hi[3][8] (axis, slot), then child[8]
+// and count[8]; slots past the tree's width are unused (child 0xffffffff, count 0).
+py::dtype wide_node_dtype() {
+  py::list fields;
+  const auto slots = py::make_tuple(kMaxWidth);
+  fields.append(py::make_tuple("lo", "<f4", py::make_tuple(3, kMaxWidth)));
+  fields.append(py::make_tuple("hi", "<f4", py::make_tuple(3, kMaxWidth)));
+  fields.append(py::make_tuple("child", "<u4", slots));
+  fields.append(py::make_tuple("count", "<u4", slots));
+  return py::dtype::from_args(fields);
+}
+
 // Build options from keyword arguments: each key a row of the option table, each value set as
 // the CLI sets its flag's (BuildOption::set), then check()ed; an option that would not change
 // the builder's tree is refused, as the CLI refuses it. InputError with the CLI's messages. An
@@ -82,6 +95,11 @@ Tree build_tree(const Scene& scene, const std::string& builder, const py::kwargs
   {
     py::gil_scoped_release release;
     t.bvh = build(scene.triangles, builder, o);
+    // A wide tree's binary view is its expansion, built or read: one tree, one `nodes`.
+    if (o.width > 2) {
+      t.wide = collapse(t.bvh, collapse_options(o));
+      t.bvh = expand_to_binary(*t.wide).bvh;
+    }
   }
   t.builder = builder;
   t.description = describe(builder, o);
@@ -93,7 +111,7 @@ Tree build_tree(const Scene& scene, const std::string& builder, const py::kwargs
 Tree load_tree(const std::string& path, const Scene* scene) {
   BvhFile f = read_bvh(path);
   if (scene) check_bvh_for(f, path, *scene);
-  Tree t{std::move(f.bvh), "", f.builder, f.scene_fingerprint};
+  Tree t{std::move(f.bvh), "", f.builder, f.scene_fingerprint, std::move(f.wide)};
   t.builder = t.description.substr(0, t.description.find(' '));
   return t;
 }
@@ -112,7 +130,9 @@ py::list option_rows() {
 }  // namespace
 
 void bind_tree(py::module_& m) {
-  py::class_<Tree>(m, "Tree", "A binary BVH: nodes in depth-first order, the root first")
+  py::class_<Tree>(m, "Tree",
+                   "A binary BVH (nodes in depth-first order, the root first), or a BVH4/BVH8 "
+                   "(width, wide_nodes) with its binary expansion as nodes")
       .def_readonly("builder", &Tree::builder)
       .def_readonly("description", &Tree::description)
       .def_readonly("scene_fingerprint", &Tree::scene_fingerprint)
@@ -130,17 +150,43 @@ void bind_tree(py::module_& m) {
                                return view(py::dtype::of<std::uint32_t>(),
                                            {py::ssize_t(b.refs.size())}, b.refs.data(), self);
                              })
-      .def_property_readonly("topology_hash", [](const Tree& t) { return topology_hash(t.bvh); })
+      .def_property_readonly("width", [](const Tree& t) { return t.wide ? t.wide->width : 2u; })
+      .def_property_readonly("wide_nodes",
+                             [](py::object self) -> py::object {
+                               const Tree& t = self.cast<const Tree&>();
+                               if (!t.wide) return py::none();
+                               return view(wide_node_dtype(), {py::ssize_t(t.wide->nodes.size())},
+                                           t.wide->nodes.data(), self);
+                             })
+      .def_property_readonly("wide_refs",
+                             [](py::object self) -> py::object {
+                               const Tree& t = self.cast<const Tree&>();
+                               if (!t.wide) return py::none();
+                               return view(py::dtype::of<std::uint32_t>(),
+                                           {py::ssize_t(t.wide->refs.size())}, t.wide->refs.data(),
+                                           self);
+                             })
+      .def_property_readonly("wide_bounds",
+                             [](const Tree& t) -> py::object {
+                               if (!t.wide) return py::none();
+                               const Boxf& b = t.wide->bounds;
+                               return py::make_tuple(py::make_tuple(b.lo.x, b.lo.y, b.lo.z),
+                                                     py::make_tuple(b.hi.x, b.hi.y, b.hi.z));
+                             })
+      .def_property_readonly(
+          "topology_hash",
+          [](const Tree& t) { return t.wide ? topology_hash(*t.wide) : topology_hash(t.bvh); })
       .def(
           "validate", [](const Tree& t, const Scene& s) { return validate(t.bvh, s.triangles); },
           py::arg("scene"))
       .def(
           "save",
           [](const Tree& t, const std::string& path) {
-            write_bvh(path, {t.bvh, t.scene_fingerprint, t.description});
+            write_bvh(path, {t.bvh, t.scene_fingerprint, t.description, t.wide});
           },
           py::arg("path"), py::call_guard<py::gil_scoped_release>())
-      .def("__eq__", [](const Tree& a, const Tree& b) { return a.bvh == b.bvh; })
+      .def("__eq__",
+           [](const Tree& a, const Tree& b) { return a.bvh == b.bvh && a.wide == b.wide; })
       .def("__repr__", [](const Tree& t) {
         return fmt::format("<epobvh.Tree '{}' with {} nodes>", t.description, t.bvh.nodes.size());
       });

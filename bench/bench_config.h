@@ -13,7 +13,8 @@
 
 namespace epobvh::bench {
 
-// The builder of `config`; its options are set in `o`. A "+opt" suffix may follow the options too
+// The builder of `config`; its options are set in `o`. A width other than 2 is refused. A "+opt"
+// suffix may follow the options too
 // ("epo:spatial_splits=true+opt"): it belongs to the builder.
 inline std::string configure(std::string config, BuildOptions& o) {
   const auto colon = config.find(':');
@@ -31,6 +32,13 @@ inline std::string configure(std::string config, BuildOptions& o) {
       throw InputError(fmt::format("{}: {}", config, e.what()));
     }
   }
+  // The benches measure the binary tree a config builds (bench_wide collapses it itself): a width
+  // here would be silently ignored.
+  if (o.width != BuildOptions{}.width)
+    throw InputError(
+        fmt::format("{}: the benches build binary trees; bench_wide measures the "
+                    "widths",
+                    config));
   return config.substr(0, colon) + suffix;
 }
 

@@ -25,6 +25,8 @@ long_under_sanitizers+='|ValidWithinTheCapAndBetterThanSahOnTiltedWalls)'
 long_under_sanitizers+='|EmbreeBuilderShared\.SponzaDabrovic|EmbreeAgreement\.EveryBuilderOnBuiltinScenes'
 long_under_sanitizers+='|Lookahead\.(ValidInEveryModeAndSameForOneAndTwoThreads|DepthOneIsTheGreedyBuilderOfTheSameCost)'
 long_under_sanitizers+='|Reinsertion\.ValidAndNeverWorseOnEveryInput'
+# Estimated from their release times (1-2 s each, 10-20 times that under the sanitizers).
+long_under_sanitizers+='|Collapse\.NeverWorseThanGreedyOnBuiltTrees|EmbreeAgreement\.WideTreesOnBuiltinScenes'
 
 timings=()
 start=$SECONDS

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <limits>
 #include <vector>
 
@@ -49,12 +50,13 @@ class Programme {
       for (std::uint32_t i = 1; i <= W_; ++i) c[i] = leaf, ch[i] = {Choice::leaf, 1};
       return;
     }
-    std::vector<double> dist(W_ + 1, kInf);
+    std::array<double, kMaxWidth + 1> dist;
+    dist.fill(kInf);
     for (std::uint32_t j = 2; j <= W_; ++j)
       for (std::uint32_t k = 1; k < j; ++k) {
         const double x = cost(node.left(), k) + cost(node.right(), j - k);
         // Strictly less: the first k among equals, so the result is one and the same tree.
-        if (x < dist[j]) dist[j] = x, split_[n * stride_ + j] = k;
+        if (x < dist[j]) dist[j] = x, split_[n * stride_ + j] = std::uint8_t(k);
       }
     const double internal = dist[W_] + o_.cost.c_t * area;
     // On ties the choice with fewer nodes and slots wins.
@@ -72,7 +74,7 @@ class Programme {
   std::uint32_t W_, stride_;
   std::vector<double> cost_;
   std::vector<Choice> choice_;
-  std::vector<std::uint32_t> split_;
+  std::vector<std::uint8_t> split_;  // k <= W - 1 < 256: a byte per entry on trees of millions
 };
 
 struct Slot {

@@ -167,8 +167,10 @@ TEST(EmbreeAgreement, SponzaWithZeroAreaTrianglesKept) {
   }
   Bvh bvh;
   if (!try_build(scene.triangles, "embree-medium", bvh)) bvh = test::median_tree(scene.triangles);
-  Reference(scene.triangles, "diffuse:20000,primary:160x120,ao:20000")
-      .expect_agreement(bvh, scene.triangles, path);
+  const Reference ref(scene.triangles, "diffuse:20000,primary:160x120,ao:20000");
+  ref.expect_agreement(bvh, scene.triangles, path);
+  // And its BVH8, on the same rays.
+  ref.expect_agreement(collapse(bvh, {.width = 8}), scene.triangles, path + " BVH8");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/camera.h"
@@ -21,6 +22,8 @@
 #include "epobvh/metrics/rays.h"
 #include "epobvh/metrics/timed_trace.h"
 #include "epobvh/metrics/trace.h"
+#include "epobvh/metrics/wide_metrics.h"
+#include "epobvh/metrics/wide_traversal.h"
 
 namespace epobvh {
 
@@ -106,6 +109,15 @@ void time_set(const FastTraverser& fast, const RaySet& rays, int repeats, const 
   r.time_per_ray = timed.ns_per_ray * 1e-9;
 }
 
+// What measuring a tree's rays needs of the scene bench.
+struct MeasureInput {
+  const std::vector<RaySet>& rays;
+  const std::vector<RaySetEntry>& entries;
+  const std::vector<EmbreeReference::Result>& embree;
+  const CostConstants& cost;
+  int timing_repeats;
+};
+
 }  // namespace
 
 const std::vector<std::string>& ray_set_types() {
@@ -124,6 +136,8 @@ struct SceneBench::Impl {
   std::vector<EmbreeReference::Result> embree;  // Embree's answers per set, traced once
   double prepare_seconds = 0;
   std::vector<std::string> notes;
+
+  MeasureInput input() const { return {rays, entries, embree, cost, timing_repeats}; }
 };
 
 SceneBench::SceneBench(Scene scene, const std::vector<RaySetEntry>& rays, const CostConstants& cost,
@@ -148,20 +162,11 @@ const Scene& SceneBench::scene() const { return impl_->scene; }
 double SceneBench::prepare_seconds() const { return impl_->prepare_seconds; }
 const std::vector<std::string>& SceneBench::notes() const { return impl_->notes; }
 
-TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
-  const Impl& b = *impl_;
-  TreeMeasurement m;
-  m.stats = tree_stats(bvh, b.cost);
-  const auto epo_start = Clock::now();
-  EpoOptions eo;
-  eo.cost = b.cost;
-  eo.worst = 0;
-  m.epo = epo(bvh, b.scene.triangles, eo).epo;
-  m.epo_seconds = since(epo_start);
+namespace {
 
-  const Traverser tree(bvh, b.scene.triangles);
-  std::optional<FastTraverser> fast;
-  if (b.timing_repeats > 0) fast.emplace(bvh, b.scene.triangles);
+template <typename Tree>
+void measure_rays(const Tree& tree, const FastTraverser* fast, const MeasureInput& b,
+                  TreeMeasurement& m) {
   for (std::size_t i = 0; i < b.rays.size(); ++i) {
     const TraceCounts counts = trace(tree, b.rays[i]);
     const RayTypeStats s = ray_stats(b.rays[i], counts, b.cost);
@@ -184,6 +189,43 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
     if (fast) time_set(*fast, b.rays[i], b.timing_repeats, counts, r);
     m.rays.push_back(r);
   }
+}
+
+}  // namespace
+
+TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
+  const Impl& b = *impl_;
+  TreeMeasurement m;
+  m.stats = tree_stats(bvh, b.cost);
+  const auto epo_start = Clock::now();
+  EpoOptions eo;
+  eo.cost = b.cost;
+  eo.worst = 0;
+  m.epo = epo(bvh, b.scene.triangles, eo).epo;
+  m.epo_seconds = since(epo_start);
+  std::optional<FastTraverser> fast;
+  if (b.timing_repeats > 0) fast.emplace(bvh, b.scene.triangles);
+  measure_rays(Traverser(bvh, b.scene.triangles), fast ? &*fast : nullptr, b.input(), m);
+  return m;
+}
+
+TreeMeasurement SceneBench::measure(const WideBvh& wide) const {
+  const Impl& b = *impl_;
+  TreeMeasurement m;
+  const WideTreeStats st = wide_tree_stats(wide, b.cost);
+  m.stats.sah = st.sah;
+  m.stats.inner = st.nodes;
+  m.stats.leaves = st.leaves;
+  m.stats.nodes = st.nodes + st.leaves;
+  m.stats.refs = st.refs;
+  m.stats.max_depth = st.max_depth;
+  m.stats.mean_leaf_depth = st.mean_leaf_depth;
+  m.stats.leaf_sizes = st.leaf_sizes;
+  const auto epo_start = Clock::now();
+  m.epo = wide_epo(wide, b.scene.triangles, b.cost).epo;
+  m.epo_seconds = since(epo_start);
+  // The timing kernel traces binary trees: a wide tree's time columns stay empty.
+  measure_rays(WideTraverser(wide, b.scene.triangles), nullptr, b.input(), m);
   return m;
 }
 
@@ -194,7 +236,9 @@ std::vector<std::string> save_scene_rays(const Scene& scene, const std::vector<R
   return notes;
 }
 
-Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
+template <typename Layout>
+Heatmap SceneBench::heatmap_of(const Layout& layout, int width, int height) const {
+  using Tree = std::conditional_t<std::is_same_v<Layout, WideBvh>, WideTraverser, Traverser>;
   const Impl& b = *impl_;
   RaySetSpec spec;
   spec.kind = RayKind::primary;
@@ -202,12 +246,19 @@ Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
   spec.height = std::uint32_t(height);
   spec.count = spec.width * std::uint64_t(spec.height);
   const RaySet rays = generate_rays(b.scene.triangles, spec, ray_options(b.scene, b.camera, 1));
-  const Traverser tree(bvh, b.scene.triangles);
+  const Tree tree(layout, b.scene.triangles);
   Heatmap h;
   h.width = width;
   h.height = height;
   h.cost = ray_costs(trace(tree, rays), b.cost);
   return h;
+}
+
+Heatmap SceneBench::heatmap(const Bvh& bvh, int width, int height) const {
+  return heatmap_of(bvh, width, height);
+}
+Heatmap SceneBench::heatmap(const WideBvh& wide, int width, int height) const {
+  return heatmap_of(wide, width, height);
 }
 
 }  // namespace epobvh

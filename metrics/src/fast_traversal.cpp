@@ -6,8 +6,8 @@
 
 #include "epobvh/core/error.h"
 #include "epobvh/core/walk.h"
-#include "epobvh/metrics/detail/slab.h"
 #include "epobvh/metrics/watertight.h"
+#include "slab.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>

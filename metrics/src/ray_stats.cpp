@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/metrics/embree_reference.h"
 #include "epobvh/metrics/timed_trace.h"
@@ -86,19 +87,32 @@ void add_timing(RayTypeStats& s, const TraceTiming& timed, const TraceCounts& co
   s.timed_ns_per_ray = timed.ns_per_ray;
 }
 
-}  // namespace
+// The timing kernel of a layout: binary trees only.
+std::optional<FastTraverser> timing_kernel(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                                           int repeats) {
+  if (repeats == 0) return std::nullopt;
+  return std::optional<FastTraverser>(std::in_place, bvh, triangles);
+}
+std::optional<FastTraverser> timing_kernel(const WideBvh&, const std::vector<Triangle>&,
+                                           int repeats) {
+  if (repeats > 0)
+    throw InputError("the timing kernel traces binary trees only: time a wide tree's binary "
+                     "tree (without --width)");
+  return std::nullopt;
+}
 
-TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
-                              const std::vector<RaySet>& sets, const TraceOptions& options) {
+template <typename Tree, typename Layout>
+TraceReport measure_with(const Layout& layout, const std::vector<Triangle>& triangles,
+                         const std::vector<RaySet>& sets, const TraceOptions& options) {
   ThreadLimit limit(options.threads);
   // Before any work and with or without Embree: a ray that cannot be traced is an error, never
   // a count of zero or Embree's assertion.
   for (const RaySet& set : sets) check_rays(set, fmt::format("the {} rays", to_string(set.kind)));
-  const Traverser tree(bvh, triangles);
+  const Tree tree(layout, triangles);
   std::optional<EmbreeReference> embree;
   if (options.check_embree) embree.emplace(triangles);
-  std::optional<FastTraverser> fast;
-  if (options.timing_repeats > 0) fast.emplace(bvh, triangles);
+  const std::optional<FastTraverser> fast =
+      timing_kernel(layout, triangles, options.timing_repeats);
   TraceReport report;
   for (const RaySet& set : sets) {
     report.counts.push_back(trace(tree, set));
@@ -115,6 +129,18 @@ TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& trian
     report.sets.push_back(s);
   }
   return report;
+}
+
+}  // namespace
+
+TraceReport measure_traversal(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                              const std::vector<RaySet>& sets, const TraceOptions& options) {
+  return measure_with<Traverser>(bvh, triangles, sets, options);
+}
+
+TraceReport measure_traversal(const WideBvh& wide, const std::vector<Triangle>& triangles,
+                              const std::vector<RaySet>& sets, const TraceOptions& options) {
+  return measure_with<WideTraverser>(wide, triangles, sets, options);
 }
 
 }  // namespace epobvh

@@ -7,7 +7,10 @@
 
 namespace epobvh {
 
-TraceCounts trace(const Traverser& tree, const RaySet& rays) {
+namespace {
+
+template <typename Tree>
+TraceCounts trace_with(const Tree& tree, const RaySet& rays) {
   const std::size_t n = rays.rays.size();
   TraceCounts out;
   out.counts.assign(n, RayCounts{});
@@ -27,7 +30,15 @@ TraceCounts trace(const Traverser& tree, const RaySet& rays) {
   return out;
 }
 
-double oracle_cost(const Traverser& tree, const RaySet& rays, const TraceCounts& counts,
+}  // namespace
+
+TraceCounts trace(const Traverser& tree, const RaySet& rays) { return trace_with(tree, rays); }
+TraceCounts trace(const WideTraverser& tree, const RaySet& rays) { return trace_with(tree, rays); }
+
+namespace {
+
+template <typename Tree>
+double oracle_with(const Tree& tree, const RaySet& rays, const TraceCounts& counts,
                    const CostConstants& cost) {
   const std::size_t n = rays.rays.size();
   const bool occlusion = any_hit(rays.kind);
@@ -47,6 +58,17 @@ double oracle_cost(const Traverser& tree, const RaySet& rays, const TraceCounts&
   double sum = 0;  // in ray order: the same bits for any thread count
   for (double x : m) sum += x;
   return n ? sum / double(n) : 0;
+}
+
+}  // namespace
+
+double oracle_cost(const Traverser& tree, const RaySet& rays, const TraceCounts& counts,
+                   const CostConstants& cost) {
+  return oracle_with(tree, rays, counts, cost);
+}
+double oracle_cost(const WideTraverser& tree, const RaySet& rays, const TraceCounts& counts,
+                   const CostConstants& cost) {
+  return oracle_with(tree, rays, counts, cost);
 }
 
 std::vector<float> ray_costs(const TraceCounts& counts, const CostConstants& cost) {

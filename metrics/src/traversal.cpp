@@ -4,12 +4,10 @@
 
 #include "epobvh/core/error.h"
 #include "epobvh/core/walk.h"
-#include "epobvh/metrics/detail/slab.h"
 #include "epobvh/metrics/watertight.h"
+#include "slab.h"
 
 namespace epobvh {
-
-using detail::SlabRay;
 
 Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
     : nodes_(bvh.nodes), ids_(bvh.refs) {
@@ -49,7 +47,7 @@ Hit Traverser::trace(const Ray& ray, RayCounts& counts) const {
 template <bool AnyHit>
 Hit Traverser::trace_with_stack(const Ray& ray, RayCounts& counts,
                                 TraversalStackEntry* stack) const {
-  const SlabRay slab(ray);
+  const detail::SlabRay slab(ray);
   const WatertightRay wt(ray);
   Hit hit;
   float tmax = ray.tmax;

@@ -8,6 +8,7 @@
 #include "epobvh/core/walk.h"
 #include "epobvh/metrics/watertight.h"
 #include "slab.h"
+#include "traversal_stack.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -120,13 +121,9 @@ Hit FastTraverser::occluded(const Ray& ray) const { return trace<true>(ray); }
 
 template <bool AnyHit>
 Hit FastTraverser::trace(const Ray& ray) const {
-  constexpr std::uint32_t kFixed = 64;
-  if (depth_ < kFixed) {
-    StackEntry stack[kFixed];
-    return trace_with_stack<AnyHit>(ray, stack);
-  }
-  std::vector<StackEntry> stack(depth_ + 1);
-  return trace_with_stack<AnyHit>(ray, stack.data());
+  // One entry per level at most is pushed.
+  return detail::with_stack<StackEntry, 64>(
+      depth_ + 1, [&](StackEntry* stack) { return trace_with_stack<AnyHit>(ray, stack); });
 }
 
 template <bool AnyHit>

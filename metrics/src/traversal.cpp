@@ -6,6 +6,7 @@
 #include "epobvh/core/walk.h"
 #include "epobvh/metrics/watertight.h"
 #include "slab.h"
+#include "traversal_stack.h"
 
 namespace epobvh {
 
@@ -34,14 +35,10 @@ Hit Traverser::occluded(const Ray& ray, RayCounts& counts) const {
 
 template <bool AnyHit>
 Hit Traverser::trace(const Ray& ray, RayCounts& counts) const {
-  // One entry per level at most is pushed: a small fixed stack covers all but freak trees.
-  constexpr std::uint32_t kFixed = 64;
-  if (depth_ < kFixed) {
-    TraversalStackEntry stack[kFixed];
+  // One entry per level at most is pushed.
+  return detail::with_stack<TraversalStackEntry, 64>(depth_ + 1, [&](TraversalStackEntry* stack) {
     return trace_with_stack<AnyHit>(ray, counts, stack);
-  }
-  std::vector<TraversalStackEntry> stack(depth_ + 1);
-  return trace_with_stack<AnyHit>(ray, counts, stack.data());
+  });
 }
 
 template <bool AnyHit>

@@ -5,6 +5,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/watertight.h"
 #include "slab.h"
+#include "traversal_stack.h"
 
 namespace epobvh {
 
@@ -41,13 +42,8 @@ Hit WideTraverser::trace(const Ray& ray, RayCounts& counts) const {
   // Each visited inner node leaves at most W - 1 children on the stack above those of its
   // ancestors: depth * (W - 1) + 1 entries suffice.
   const std::size_t need = std::size_t(depth_) * (wide_.width - 1) + 1;
-  constexpr std::size_t kFixed = 256;
-  if (need <= kFixed) {
-    Entry stack[kFixed];
-    return trace_with_stack<AnyHit>(ray, counts, stack);
-  }
-  std::vector<Entry> stack(need);
-  return trace_with_stack<AnyHit>(ray, counts, stack.data());
+  return detail::with_stack<Entry, 256>(
+      need, [&](Entry* stack) { return trace_with_stack<AnyHit>(ray, counts, stack); });
 }
 
 template <bool AnyHit>

@@ -15,6 +15,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -84,10 +85,20 @@ const epobvh::BuildOption* build_option(std::string_view flag) {
   return epobvh::find_build_option(key);
 }
 
+constexpr const char* kUsage =
+    "renderer SCENE [--builder NAME] [--BUILD-OPTION VALUE | --BUILD-FLAG]...\n"
+    "         [--camera TEXT | --camera-file FILE] [--width W] [--height H] [--spp N]\n"
+    "         [--seed S] [--threads T] [--ao-distance F] -o OUT.png\n"
+    "Build options are epobvh's (epobvh build --help), e.g. --spatial-splits --alpha 0.3.\n";
+
 Args parse_args(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string_view flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
     if (flag.substr(0, 1) != "-") {
       a.scene = argv[i];
       continue;

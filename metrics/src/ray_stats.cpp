@@ -96,8 +96,9 @@ std::optional<FastTraverser> timing_kernel(const Bvh& bvh, const std::vector<Tri
 std::optional<FastTraverser> timing_kernel(const WideBvh&, const std::vector<Triangle>&,
                                            int repeats) {
   if (repeats > 0)
-    throw InputError("the timing kernel traces binary trees only: time a wide tree's binary "
-                     "tree (without --width)");
+    throw InputError(
+        "the timing kernel traces binary trees only: time a wide tree's binary "
+        "tree (without --width)");
   return std::nullopt;
 }
 

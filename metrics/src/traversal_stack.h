@@ -1,6 +1,7 @@
 #pragma once
 // The traversal stack of the kernels: an array on the machine stack for all but freak trees, a
-// heap one beyond. Entries must be trivially constructible, so that the array costs nothing per ray.
+// heap one beyond. Entries must be trivially constructible, so that the array costs nothing per
+// ray.
 
 #include <cstddef>
 #include <type_traits>

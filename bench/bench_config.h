@@ -4,8 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/option_table.h"
@@ -40,6 +42,22 @@ inline std::string configure(std::string config, BuildOptions& o) {
                     "widths",
                     config));
   return config.substr(0, colon) + suffix;
+}
+
+// Checks every config before the first is measured, so that a typo in the last one does not
+// surface after an hour of the first ones. False (after a message on stderr) when one is bad.
+inline bool configs_valid(const std::vector<std::string>& configs, const char* program) {
+  try {
+    for (const std::string& config : configs) {
+      BuildOptions o;
+      configure(config, o);
+      check(o);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return false;
+  }
+  return true;
 }
 
 }  // namespace epobvh::bench

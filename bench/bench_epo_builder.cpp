@@ -123,17 +123,7 @@ void bench_scene(const std::string& spec, const Args& a) {
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
-  try {
-    // A typo in the last config should not surface after an hour of the first ones.
-    for (const std::string& config : a.configs) {
-      BuildOptions o;
-      bench::configure(config, o);
-      check(o);
-    }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "bench_epo_builder: %s\n", e.what());
-    return 2;
-  }
+  if (!bench::configs_valid(a.configs, "bench_epo_builder")) return 2;
   std::printf(
       "threads %d, %llu diffuse and %llu primary rays; c_t 1.2, c_i 1, max leaf 4, 32 bins; "
       "zero-area triangles kept\n\n",

@@ -119,16 +119,7 @@ void bench_scene(const std::string& spec, const Args& a) {
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
-  try {
-    for (const std::string& config : a.configs) {
-      BuildOptions o;
-      bench::configure(config, o);
-      check(o);
-    }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "bench_wide: %s\n", e.what());
-    return 2;
-  }
+  if (!bench::configs_valid(a.configs, "bench_wide")) return 2;
   std::printf(
       "threads %d, %llu diffuse rays; c_t 1.2, c_i 1, max leaf 4, wide max leaf %d; zero-area "
       "triangles kept\n\n",

@@ -20,6 +20,7 @@
 #include "epobvh/metrics/epo.h"
 #include "epobvh/metrics/ray_stats.h"
 #include "epobvh/metrics/rays.h"
+#include "epobvh/metrics/sampled_epo.h"
 #include "epobvh/metrics/timed_trace.h"
 #include "epobvh/metrics/trace.h"
 #include "epobvh/metrics/wide_metrics.h"
@@ -165,8 +166,8 @@ const std::vector<std::string>& SceneBench::notes() const { return impl_->notes;
 namespace {
 
 template <typename Tree>
-void measure_rays(const Tree& tree, const FastTraverser* fast, const MeasureInput& b,
-                  TreeMeasurement& m) {
+void measure_rays(const Tree& tree, const Bvh* bvh, const FastTraverser* fast,
+                  const MeasureInput& b, TreeMeasurement& m) {
   for (std::size_t i = 0; i < b.rays.size(); ++i) {
     const TraceCounts counts = trace(tree, b.rays[i]);
     const RayTypeStats s = ray_stats(b.rays[i], counts, b.cost);
@@ -184,6 +185,7 @@ void measure_rays(const Tree& tree, const FastTraverser* fast, const MeasureInpu
     r.tris_per_hit_ray = s.mean_tris_hit;
     r.tris_per_miss_ray = s.mean_tris_miss;
     r.m_oracle = oracle_cost(tree, b.rays[i], counts, b.cost);
+    if (bvh) r.epo_sampled = sampled_epo(*bvh, b.rays[i], counts, b.cost);
     r.embree_agreement = agreement(b.rays[i], counts, b.embree[i]);
     r.trace_seconds = counts.seconds;
     if (fast) time_set(*fast, b.rays[i], b.timing_repeats, counts, r);
@@ -205,7 +207,7 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
   m.epo_seconds = since(epo_start);
   std::optional<FastTraverser> fast;
   if (b.timing_repeats > 0) fast.emplace(bvh, b.scene.triangles);
-  measure_rays(Traverser(bvh, b.scene.triangles), fast ? &*fast : nullptr, b.input(), m);
+  measure_rays(Traverser(bvh, b.scene.triangles), &bvh, fast ? &*fast : nullptr, b.input(), m);
   return m;
 }
 
@@ -224,8 +226,8 @@ TreeMeasurement SceneBench::measure(const WideBvh& wide) const {
   const auto epo_start = Clock::now();
   m.epo = wide_epo(wide, b.scene.triangles, b.cost).epo;
   m.epo_seconds = since(epo_start);
-  // The timing kernel traces binary trees: a wide tree's time columns stay empty.
-  measure_rays(WideTraverser(wide, b.scene.triangles), nullptr, b.input(), m);
+  // The timing kernel and the sampled EPO take binary trees: a wide tree's columns stay empty.
+  measure_rays(WideTraverser(wide, b.scene.triangles), nullptr, nullptr, b.input(), m);
   return m;
 }
 

@@ -129,7 +129,8 @@ const std::vector<std::string>& candidate_terms() {
                                              "leaves_per_miss_ray",
                                              "tris_per_hit_ray",
                                              "tris_per_miss_ray",
-                                             "m_oracle"};
+                                             "m_oracle",
+                                             "epo_sampled"};
   return t;
 }
 

@@ -38,6 +38,7 @@ const std::vector<std::string>& result_columns() {
                        "tris_per_hit_ray",
                        "tris_per_miss_ray",
                        "m_oracle",
+                       "epo_sampled",
                        "embree_agreement",
                        "build_s",
                        "epo_s",
@@ -98,6 +99,7 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["tris_per_hit_ray"] = finite_or_null(r.tris_per_hit_ray);
     row["tris_per_miss_ray"] = finite_or_null(r.tris_per_miss_ray);
     row["m_oracle"] = r.m_oracle;
+    row["epo_sampled"] = finite_or_null(r.epo_sampled);
     row["embree_agreement"] = r.embree_agreement;
     row["build_s"] = build_seconds;
     row["epo_s"] = m.epo_seconds;

@@ -90,7 +90,7 @@ RaySet user_rays(const py::array& rows, bool any) {
   RaySet set;
   set.kind = any ? RayKind::ao : RayKind::diffuse;
   set.rays.resize(a.shape(0));
-  std::memcpy(set.rays.data(), a.data(), set.rays.size() * sizeof(Ray));
+  std::memcpy(static_cast<void*>(set.rays.data()), a.data(), set.rays.size() * sizeof(Ray));
   check_rays(set, "rays");
   return set;
 }

@@ -47,7 +47,7 @@ std::vector<std::vector<std::uint32_t>> cuts(const Bvh& b, std::uint32_t n, std:
 struct Exhaustive {
   const Bvh& b;
   CollapseOptions o;
-  std::map<std::uint32_t, double> memo;
+  std::map<std::uint32_t, double> memo = {};
 
   double as_inner(std::uint32_t n) {
     if (auto it = memo.find(n); it != memo.end()) return it->second;

@@ -24,7 +24,7 @@ struct CollapseOptions {
   // A wide leaf made of several binary leaves holds at most this many references; one binary
   // leaf is kept whole whatever its size (the collapse never splits a leaf).
   std::uint32_t max_leaf = 4;
-  CostConstants cost;
+  CostConstants cost = {};
 };
 
 // The collapse of `bvh` (a proper tree, walk.h): wide nodes in breadth-first order, slots in the

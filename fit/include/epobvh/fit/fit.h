@@ -38,7 +38,7 @@ struct FitOptions {
   bool leave_one_out = true;
   // Extra terms of the model, m ≈ [c0 +] k * p + sum_j b_j * x_j, by name (e.g. results
   // columns: "lcv"); every row holds their values in FitRow::terms. The b_j are unbounded.
-  std::vector<std::string> terms;
+  std::vector<std::string> terms = {};
   // alpha held at this value instead of fitted (0: SAH alone); NaN: fitted.
   double fixed_alpha = std::numeric_limits<double>::quiet_NaN();
 };

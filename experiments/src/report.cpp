@@ -13,6 +13,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/results.h"
 #include "epobvh/fit/fit.h"
+#include "epobvh/fit/fit_csv.h"
 #include "epobvh/fit/populations.h"
 
 namespace epobvh {
@@ -148,12 +149,6 @@ const std::vector<std::string>& term_columns() {
   return c;
 }
 
-// A group's trees with every candidate term's value (NaN where the row has none).
-struct Group {
-  std::string scene, rays;
-  std::vector<FitRow> rows;
-};
-
 // The candidate terms that every row of `rows` has, and the rows with only those.
 std::vector<std::string> available_terms(std::vector<FitRow>& rows) {
   std::vector<std::string> names;
@@ -174,7 +169,7 @@ std::vector<std::string> available_terms(std::vector<FitRow>& rows) {
   return names;
 }
 
-void add_population(const Group& g, Population population, nlohmann::ordered_json& populations,
+void add_population(const FitGroup& g, Population population, nlohmann::ordered_json& populations,
                     nlohmann::ordered_json& terms) {
   std::vector<FitRow> rows = select_population(g.rows, population);
   nlohmann::ordered_json p = {{"scene", g.scene},
@@ -277,7 +272,8 @@ nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
 }
 
 PopulationTables population_tables(const nlohmann::ordered_json& rows) {
-  std::vector<Group> groups;
+  // Each group's trees with every candidate term's value (NaN where the row has none).
+  std::vector<FitGroup> groups;
   std::map<std::pair<std::string, std::string>, std::size_t> index;
   for (const auto& r : rows) {
     const auto key =
@@ -297,7 +293,7 @@ PopulationTables population_tables(const nlohmann::ordered_json& rows) {
     groups[it->second].rows.push_back(std::move(f));
   }
   PopulationTables t{nlohmann::ordered_json::array(), nlohmann::ordered_json::array()};
-  for (const Group& g : groups)
+  for (const FitGroup& g : groups)
     for (Population p : kPopulations) add_population(g, p, t.populations, t.terms);
   return t;
 }

@@ -5,6 +5,7 @@
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -162,6 +163,19 @@ std::vector<std::vector<double>> standard_errors(ceres::Problem& problem,
   return se;
 }
 
+// Ceres reports a stop it counts as a failure through glog at ERROR level even when the solver is
+// silent; solve() decides itself what such a stop means, so glog is muted while Ceres runs.
+class QuietGlog {
+ public:
+  QuietGlog() : saved_(FLAGS_minloglevel) { FLAGS_minloglevel = google::GLOG_FATAL; }
+  ~QuietGlog() { FLAGS_minloglevel = saved_; }
+  QuietGlog(const QuietGlog&) = delete;
+  QuietGlog& operator=(const QuietGlog&) = delete;
+
+ private:
+  int saved_;
+};
+
 ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -173,7 +187,10 @@ ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
   options.gradient_tolerance = 1e-16;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  {
+    const QuietGlog quiet;
+    ceres::Solve(options, &problem, &summary);
+  }
   // Started at the linear least-squares optimum (initial_guess), Levenberg-Marquardt may find no
   // step it can compute at all (the gradient is zero to machine precision) and stop as a failure
   // after a few such steps; the parameters are then the optimum it started from.

@@ -143,7 +143,12 @@ TEST(TermGains, TheMissingTermExplainsTheResidualAndNoiseDoesNot) {
   std::vector<FitRow> rows = with_a_term(40, 6);
   Rng rng(77);
   for (FitRow& r : rows) r.terms.push_back(rng.uniform());  // noise, unrelated to m
+  // One of the leave-one-out fits starts at its exact optimum, where Ceres stops on "invalid
+  // steps" (fit.md): the fit takes it, and glog stays silent about it.
+  testing::internal::CaptureStderr();
   const std::vector<TermGain> g = term_gains(rows, {"x", "noise"});
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(log.find("Terminating"), std::string::npos) << log;
   ASSERT_EQ(g.size(), 3u);
   EXPECT_EQ(g[0].term, "x");
   EXPECT_EQ(g[2].term, "all");

@@ -176,6 +176,18 @@ class QuietGlog {
   int saved_;
 };
 
+// Whether the cost's gradient in the free parameters (O(1) in the scaled units) vanishes where
+// Ceres stopped. Started at the linear least-squares optimum (initial_guess), Levenberg-Marquardt
+// may find no step it can take at all and stop as a failure; the point is then the optimum.
+bool stationary(ceres::Problem& problem) {
+  double cost = 0;
+  std::vector<double> gradient;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &gradient, nullptr);
+  double largest = 0;
+  for (double g : gradient) largest = std::max(largest, std::abs(g));
+  return std::isfinite(cost) && largest <= 1e-9;
+}
+
 ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -191,14 +203,7 @@ ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
     const QuietGlog quiet;
     ceres::Solve(options, &problem, &summary);
   }
-  // Started at the linear least-squares optimum (initial_guess), Levenberg-Marquardt may find no
-  // step it can compute at all (the gradient is zero to machine precision) and stop as a failure
-  // after a few such steps; the parameters are then the optimum it started from.
-  const bool stationary = summary.termination_type == ceres::FAILURE &&
-                          std::isfinite(summary.final_cost) &&
-                          summary.final_cost <= summary.initial_cost &&
-                          summary.message.find("invalid steps") != std::string::npos;
-  if (!summary.IsSolutionUsable() && !stationary)
+  if (!summary.IsSolutionUsable() && !stationary(problem))
     throw std::runtime_error(fmt::format("fit: Ceres failed: {}", summary.message));
   return summary;
 }

@@ -166,7 +166,7 @@ const std::vector<std::string>& SceneBench::notes() const { return impl_->notes;
 namespace {
 
 template <typename Tree>
-void measure_rays(const Tree& tree, const Bvh* bvh, const FastTraverser* fast,
+void measure_rays(const Tree& tree, const EpoSampler* sampler, const FastTraverser* fast,
                   const MeasureInput& b, TreeMeasurement& m) {
   for (std::size_t i = 0; i < b.rays.size(); ++i) {
     const TraceCounts counts = trace(tree, b.rays[i]);
@@ -185,7 +185,7 @@ void measure_rays(const Tree& tree, const Bvh* bvh, const FastTraverser* fast,
     r.tris_per_hit_ray = s.mean_tris_hit;
     r.tris_per_miss_ray = s.mean_tris_miss;
     r.m_oracle = oracle_cost(tree, b.rays[i], counts, b.cost);
-    if (bvh) r.epo_sampled = sampled_epo(*bvh, b.rays[i], counts, b.cost);
+    if (sampler) r.epo_sampled = sampler->mean(b.rays[i], counts, b.cost);
     r.embree_agreement = agreement(b.rays[i], counts, b.embree[i]);
     r.trace_seconds = counts.seconds;
     if (fast) time_set(*fast, b.rays[i], b.timing_repeats, counts, r);
@@ -207,7 +207,8 @@ TreeMeasurement SceneBench::measure(const Bvh& bvh) const {
   m.epo_seconds = since(epo_start);
   std::optional<FastTraverser> fast;
   if (b.timing_repeats > 0) fast.emplace(bvh, b.scene.triangles);
-  measure_rays(Traverser(bvh, b.scene.triangles), &bvh, fast ? &*fast : nullptr, b.input(), m);
+  const EpoSampler sampler(bvh);
+  measure_rays(Traverser(bvh, b.scene.triangles), &sampler, fast ? &*fast : nullptr, b.input(), m);
   return m;
 }
 

@@ -42,8 +42,8 @@ TEST(SampledEpo, HandDerivedTree) {
   ASSERT_EQ(counts.t[0], 5.0f);
   ASSERT_EQ(counts.triangle[1], 0u);
   ASSERT_FALSE(std::isfinite(counts.t[2]));
-  EXPECT_DOUBLE_EQ(sampled_epo(bvh, set, counts, CostConstants{1.2, 1.0}), 1.0 / 3);
-  EXPECT_DOUBLE_EQ(sampled_epo(bvh, set, counts, CostConstants{1.2, 2.0}), 2.0 / 3);
+  EXPECT_DOUBLE_EQ(EpoSampler(bvh).mean(set, counts, CostConstants{1.2, 1.0}), 1.0 / 3);
+  EXPECT_DOUBLE_EQ(EpoSampler(bvh).mean(set, counts, CostConstants{1.2, 2.0}), 2.0 / 3);
 }
 
 // End points drawn uniformly by area make the sampled EPO a Monte Carlo estimate of EPO itself:
@@ -52,9 +52,11 @@ TEST(SampledEpo, UniformEndPointsGiveTheExactEpo) {
   std::vector<Triangle> tris = test::soup_in_box(1500, 9);
   tris.erase(tris.begin(), tris.begin() + 12);  // no box walls: no surface on box faces
   const CostConstants cost{1.2, 1.0};
-  for (const char* builder : {"sah", "median"}) {
+  // sbvh references some triangles from several leaves: a triangle is under a node if any is.
+  for (const char* builder : {"sah", "median", "sbvh"}) {
     BuildOptions o;
     const Bvh bvh = build(tris, builder, o);
+    if (std::string(builder) == "sbvh") ASSERT_GT(bvh.refs.size(), tris.size());
     std::vector<double> cdf;
     double area = 0;
     for (const Triangle& t : tris) cdf.push_back(area += t.area());
@@ -79,11 +81,12 @@ TEST(SampledEpo, UniformEndPointsGiveTheExactEpo) {
     EpoOptions eo;
     eo.cost = cost;
     const double exact = epo(bvh, tris, eo).epo;
-    const double sampled = sampled_epo(bvh, set, counts, cost);
+    const EpoSampler sampler(bvh);
+    const double sampled = sampler.mean(set, counts, cost);
     EXPECT_NEAR(sampled / exact, 1, 0.03)
         << builder << ": sampled " << sampled << ", exact " << exact;
     ThreadLimit one(1);
-    EXPECT_EQ(sampled_epo(bvh, set, counts, cost), sampled) << "thread count";
+    EXPECT_EQ(sampler.mean(set, counts, cost), sampled) << "thread count";
   }
 }
 

@@ -36,7 +36,7 @@ struct RaySetMeasurement {
   double leaves_per_hit_ray = 0, leaves_per_miss_ray = 0, tris_per_hit_ray = 0,
          tris_per_miss_ray = 0;
   double m_oracle = 0;  // oracle_cost(): m had every ray known its hit distance (trace.h)
-  // sampled_epo(): EPO's integrand at the rays' hit points; NaN for wide trees
+  // EpoSampler::mean(): EPO's integrand at the rays' hit points; NaN for wide trees
   double epo_sampled = std::numeric_limits<double>::quiet_NaN();
   double embree_agreement = 0;  // fraction of rays whose hit agrees with Embree's intersector
   double trace_seconds = 0;

@@ -39,8 +39,10 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  CLI::App app{"The counting traversal beside Embree's rtcIntersect1 (docs/benchmarks.md)",
-               "bench_trace"};
+  CLI::App app{
+      "The counting and the timing traversal beside Embree's rtcIntersect1 "
+      "(docs/benchmarks.md, docs/results.md)",
+      "bench_trace"};
   bench::add_threads(app, a.threads);
   app.add_option("--rays", a.rays, "rays per scene")->check(CLI::PositiveNumber);
   app.add_option("--repeat", a.repeat, "runs; the best is reported")->check(CLI::PositiveNumber);

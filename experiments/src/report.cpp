@@ -20,22 +20,19 @@ namespace epobvh {
 
 namespace {
 
-// NaN (a standard error on a bound) becomes null in the JSON and an empty CSV field.
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
-}
-
 // The fit of the same trees to the timing kernel's time per ray (in ns), beside the counts' fit:
 // its columns are empty when the rows were not timed.
 void add_time_fit(nlohmann::ordered_json& g, const std::vector<FitRow>& timed) {
+  for (const FitRow& r : timed)
+    if (!std::isfinite(r.m)) return;
   try {
     const ModelFit p = fit_model(timed, false);
-    g["time_alpha"] = number(p.alpha);
-    g["time_alpha_se"] = number(p.alpha_se);
-    g["time_k"] = number(p.k);
-    g["time_r2"] = number(p.r2);
-    g["time_pearson_p"] = number(p.predictor.pearson);
-    g["time_loo_mean_relative_error"] = number(p.loo_mean_relative_error);
+    g["time_alpha"] = finite_or_null(p.alpha);
+    g["time_alpha_se"] = finite_or_null(p.alpha_se);
+    g["time_k"] = finite_or_null(p.k);
+    g["time_r2"] = finite_or_null(p.r2);
+    g["time_pearson_p"] = finite_or_null(p.predictor.pearson);
+    g["time_loo_mean_relative_error"] = finite_or_null(p.loo_mean_relative_error);
   } catch (const InputError& e) {
     g["time_note"] = e.what();
   }
@@ -48,7 +45,7 @@ nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays
   g["scene"] = scene;
   g["rays"] = rays;
   g["trees"] = population.size();
-  if (timed.size() == population.size()) add_time_fit(g, timed);
+  add_time_fit(g, timed);
   FitResult f;
   try {
     f = fit_alpha(population);
@@ -57,29 +54,29 @@ nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays
     return g;
   }
   const ModelFit& p = f.proportional;
-  g["alpha"] = number(p.alpha);
-  g["alpha_se"] = number(p.alpha_se);
-  g["k"] = number(p.k);
-  g["k_se"] = number(p.k_se);
+  g["alpha"] = finite_or_null(p.alpha);
+  g["alpha_se"] = finite_or_null(p.alpha_se);
+  g["k"] = finite_or_null(p.k);
+  g["k_se"] = finite_or_null(p.k_se);
   g["alpha_at_bound"] = p.alpha_at_bound;
-  g["r2"] = number(p.r2);
-  g["sigma"] = number(p.sigma);
-  g["pearson_sah"] = number(f.sah.pearson);
-  g["spearman_sah"] = number(f.sah.spearman);
-  g["pearson_epo"] = number(f.epo.pearson);
-  g["spearman_epo"] = number(f.epo.spearman);
-  g["pearson_p"] = number(p.predictor.pearson);
-  g["spearman_p"] = number(p.predictor.spearman);
-  g["loo_rmse"] = number(p.loo_rmse);
-  g["loo_mean_relative_error"] = number(p.loo_mean_relative_error);
+  g["r2"] = finite_or_null(p.r2);
+  g["sigma"] = finite_or_null(p.sigma);
+  g["pearson_sah"] = finite_or_null(f.sah.pearson);
+  g["spearman_sah"] = finite_or_null(f.sah.spearman);
+  g["pearson_epo"] = finite_or_null(f.epo.pearson);
+  g["spearman_epo"] = finite_or_null(f.epo.spearman);
+  g["pearson_p"] = finite_or_null(p.predictor.pearson);
+  g["spearman_p"] = finite_or_null(p.predictor.spearman);
+  g["loo_rmse"] = finite_or_null(p.loo_rmse);
+  g["loo_mean_relative_error"] = finite_or_null(p.loo_mean_relative_error);
   if (f.has_intercept_model) {
     const ModelFit& i = f.intercept;
-    g["intercept_alpha"] = number(i.alpha);
-    g["intercept_alpha_se"] = number(i.alpha_se);
-    g["intercept_k"] = number(i.k);
-    g["intercept_c0"] = number(i.c0);
-    g["intercept_c0_se"] = number(i.c0_se);
-    g["delta_aicc"] = number(f.delta_aicc);
+    g["intercept_alpha"] = finite_or_null(i.alpha);
+    g["intercept_alpha_se"] = finite_or_null(i.alpha_se);
+    g["intercept_k"] = finite_or_null(i.k);
+    g["intercept_c0"] = finite_or_null(i.c0);
+    g["intercept_c0_se"] = finite_or_null(i.c0_se);
+    g["delta_aicc"] = finite_or_null(f.delta_aicc);
     g["intercept_preferred"] = f.intercept_preferred;
   }
   g["note"] = f.preference;
@@ -179,14 +176,14 @@ void add_population(const FitGroup& g, Population population, nlohmann::ordered_
   const std::vector<std::string> names = available_terms(rows);
   try {
     const PredictorComparison c = compare_with_sah(rows);
-    p["alpha"] = number(c.p.alpha);
-    p["alpha_se"] = number(c.p.alpha_se);
-    p["r2"] = number(c.p.r2);
-    p["pearson_sah"] = number(c.sah_r.pearson);
-    p["pearson_epo"] = number(c.epo_r.pearson);
-    p["pearson_p"] = number(c.p.predictor.pearson);
-    p["loo_p"] = number(c.p.loo_mean_relative_error);
-    p["loo_sah"] = number(c.sah.loo_mean_relative_error);
+    p["alpha"] = finite_or_null(c.p.alpha);
+    p["alpha_se"] = finite_or_null(c.p.alpha_se);
+    p["r2"] = finite_or_null(c.p.r2);
+    p["pearson_sah"] = finite_or_null(c.sah_r.pearson);
+    p["pearson_epo"] = finite_or_null(c.epo_r.pearson);
+    p["pearson_p"] = finite_or_null(c.p.predictor.pearson);
+    p["loo_p"] = finite_or_null(c.p.loo_mean_relative_error);
+    p["loo_sah"] = finite_or_null(c.sah.loo_mean_relative_error);
     p["p_beats_sah"] = c.p_beats_sah;
     for (const TermGain& t : term_gains(rows, names)) {
       nlohmann::ordered_json row = {{"scene", g.scene},
@@ -195,12 +192,12 @@ void add_population(const FitGroup& g, Population population, nlohmann::ordered_
                                     {"trees", rows.size()},
                                     {"term", t.term}};
       if (t.note.empty()) {
-        row["partial_r2"] = number(t.partial_r2);
-        row["delta_aicc"] = number(t.delta_aicc);
-        row["loo"] = number(t.fit.loo_mean_relative_error);
+        row["partial_r2"] = finite_or_null(t.partial_r2);
+        row["delta_aicc"] = finite_or_null(t.delta_aicc);
+        row["loo"] = finite_or_null(t.fit.loo_mean_relative_error);
         if (t.fit.terms.size() == 1) {
-          row["b"] = number(t.fit.terms[0]);
-          row["b_se"] = number(t.fit.terms_se[0]);
+          row["b"] = finite_or_null(t.fit.terms[0]);
+          row["b_se"] = finite_or_null(t.fit.terms_se[0]);
         }
       } else {
         row["note"] = t.note;
@@ -211,6 +208,36 @@ void add_population(const FitGroup& g, Population population, nlohmann::ordered_
     p["note"] = e.what();
   }
   populations.push_back(std::move(p));
+}
+
+double number_or_nan(const nlohmann::ordered_json& row, const std::string& key) {
+  const auto v = row.find(key);
+  return v != row.end() && v->is_number() ? v->get<double>() : fit_nan;
+}
+
+// The results' rows as the fits read them, grouped by (scene, ray type) in order of appearance:
+// m is m_mean, or with FitTarget::time the one-thread time per ray in ns (NaN where the set was
+// not timed); with `terms`, every candidate term's value (NaN where the row has none).
+std::vector<FitGroup> groups_of(const nlohmann::ordered_json& rows, FitTarget target, bool terms) {
+  std::vector<FitGroup> groups;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;
+  for (const auto& r : rows) {
+    const auto key =
+        std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
+    const auto [it, fresh] = index.try_emplace(key, groups.size());
+    if (fresh) groups.push_back({key.first, key.second, {}});
+    FitRow f;
+    f.sah = r.at("sah").get<double>();
+    f.epo = r.at("epo").get<double>();
+    const FitTargetColumn m = target_column(target);
+    f.m = number_or_nan(r, m.column) * m.scale;
+    f.label = r.at("tree").get<std::string>();
+    f.split_references = r.at("refs").get<double>() > r.at("triangles").get<double>();
+    if (terms)
+      for (const std::string& t : candidate_terms()) f.terms.push_back(number_or_nan(r, t));
+    groups[it->second].rows.push_back(std::move(f));
+  }
+  return groups;
 }
 
 // Runs argv[0] with the arguments (no shell, so paths need no quoting); returns the exit status.
@@ -246,54 +273,17 @@ constexpr const char* install_hint =
 }  // namespace
 
 nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
-  std::vector<std::pair<std::string, std::string>> groups;
-  std::map<std::pair<std::string, std::string>, std::vector<FitRow>> populations, timed;
-  for (const auto& r : rows) {
-    const auto key =
-        std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
-    auto [it, fresh] = populations.try_emplace(key);
-    if (fresh) groups.push_back(key);
-    FitRow f;
-    f.sah = r.at("sah").get<double>();
-    f.epo = r.at("epo").get<double>();
-    f.m = r.at("m_mean").get<double>();
-    f.label = r.at("tree").get<std::string>();
-    const auto time = r.find("time_per_ray_1t_s");
-    if (time != r.end() && time->is_number()) {
-      FitRow t = f;
-      t.m = time->get<double>() * 1e9;
-      timed[key].push_back(std::move(t));
-    }
-    it->second.push_back(std::move(f));
-  }
+  const std::vector<FitGroup> counted = groups_of(rows, FitTarget::counts, false);
+  const std::vector<FitGroup> timed = groups_of(rows, FitTarget::time, false);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const auto& g : groups) out.push_back(fit_row(g.first, g.second, populations[g], timed[g]));
+  for (std::size_t i = 0; i < counted.size(); ++i)
+    out.push_back(fit_row(counted[i].scene, counted[i].rays, counted[i].rows, timed[i].rows));
   return out;
 }
 
 PopulationTables population_tables(const nlohmann::ordered_json& rows) {
-  // Each group's trees with every candidate term's value (NaN where the row has none).
-  std::vector<FitGroup> groups;
-  std::map<std::pair<std::string, std::string>, std::size_t> index;
-  for (const auto& r : rows) {
-    const auto key =
-        std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
-    const auto [it, fresh] = index.try_emplace(key, groups.size());
-    if (fresh) groups.push_back({key.first, key.second, {}});
-    FitRow f;
-    f.sah = r.at("sah").get<double>();
-    f.epo = r.at("epo").get<double>();
-    f.m = r.at("m_mean").get<double>();
-    f.label = r.at("tree").get<std::string>();
-    f.split_references = r.at("refs").get<double>() > r.at("triangles").get<double>();
-    for (const std::string& t : candidate_terms()) {
-      const auto v = r.find(t);
-      f.terms.push_back(v != r.end() && v->is_number() ? v->get<double>() : fit_nan);
-    }
-    groups[it->second].rows.push_back(std::move(f));
-  }
   PopulationTables t{nlohmann::ordered_json::array(), nlohmann::ordered_json::array()};
-  for (const FitGroup& g : groups)
+  for (const FitGroup& g : groups_of(rows, FitTarget::counts, true))
     for (Population p : kPopulations) add_population(g, p, t.populations, t.terms);
   return t;
 }

@@ -50,13 +50,9 @@ const std::vector<std::string>& result_columns() {
   return c;
 }
 
-namespace {
-
 nlohmann::ordered_json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
 }
-
-}  // namespace
 
 bool is_timing_column(const std::string& column) {
   return column.size() > 2 && column.compare(column.size() - 2, 2, "_s") == 0;
@@ -104,7 +100,6 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
     row["build_s"] = build_seconds;
     row["epo_s"] = m.epo_seconds;
     row["trace_s"] = r.trace_seconds;
-    // null, an empty CSV field, when the set was not timed
     row["time_per_ray_1t_s"] = finite_or_null(r.time_per_ray_1t);
     row["time_per_ray_s"] = finite_or_null(r.time_per_ray);
     rows.push_back(std::move(row));

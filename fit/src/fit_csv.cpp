@@ -73,22 +73,8 @@ struct Columns {
   }
 };
 
-// The column of m and the factor that turns it into the fit's unit.
-struct Target {
-  const char* column;
-  double scale;
-  const char* hint;  // for a missing or empty column
-};
-
-Target target_of(FitTarget t) {
-  if (t == FitTarget::time)
-    return {"time_per_ray_1t_s", 1e9,
-            " (the time of the timing kernel: run the experiment with [timing] repeats > 0)"};
-  return {"m_mean", 1, ""};
-}
-
 Columns read_header(const std::vector<std::string>& fields, const std::string& path,
-                    const Target& target) {
+                    const FitTargetColumn& target) {
   Columns c;
   c.count = fields.size();
   for (std::size_t i = 0; i < fields.size(); ++i)
@@ -119,9 +105,16 @@ double number(const std::vector<std::string>& fields, std::size_t column, const 
 
 const char* to_string(FitTarget target) { return target == FitTarget::time ? "time" : "counts"; }
 
+FitTargetColumn target_column(FitTarget target) {
+  if (target == FitTarget::time)
+    return {"time_per_ray_1t_s", 1e9,
+            " (the time of the timing kernel: run the experiment with [timing] repeats > 0)"};
+  return {"m_mean", 1, ""};
+}
+
 std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit_target,
                                           const std::vector<std::string>& terms) {
-  const Target target = target_of(fit_target);
+  const FitTargetColumn target = target_column(fit_target);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the fit input", path));
   std::string line;

@@ -86,6 +86,7 @@ TEST(ExperimentReport, FitsEachGroupAndWritesTablesAndPlots) {
   const PopulationTables tables =
       population_tables(nlohmann::ordered_json::parse(read(out + "/results.json")));
   ASSERT_EQ(tables.populations.size(), 8u);
+  std::size_t fitted = 0;
   for (const auto& p : tables.populations) {
     std::vector<FitRow> all;
     for (const auto& r : rows)
@@ -99,11 +100,13 @@ TEST(ExperimentReport, FitsEachGroupAndWritesTablesAndPlots) {
         select_population(all, parse_population(p["population"].get<std::string>()));
     EXPECT_EQ(p["trees"], selected.size());
     if (!p.contains("alpha")) continue;  // too few trees: the note says so
+    ++fitted;
     const PredictorComparison c = compare_with_sah(selected);
     EXPECT_EQ(p["alpha"].get<double>(), c.p.alpha);
     EXPECT_EQ(p["loo_sah"].get<double>(), c.sah.loo_mean_relative_error);
     EXPECT_EQ(p["p_beats_sah"].get<bool>(), c.p_beats_sah);
   }
+  EXPECT_GE(fitted, 4u) << "every ray type's all and object-splits populations fit";
   EXPECT_FALSE(tables.terms.empty());
   EXPECT_TRUE(std::filesystem::exists(out + "/populations.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/terms.csv"));

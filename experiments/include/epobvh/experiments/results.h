@@ -27,6 +27,10 @@ nlohmann::ordered_json result_rows(const SceneEntry& scene, const Scene& loaded,
 void write_results_csv(const std::string& path, const nlohmann::ordered_json& rows);
 void write_results_json(const std::string& path, const nlohmann::ordered_json& rows);
 
+// A number, or null (an empty CSV field) where it is NaN or infinite: a standard error on a bound,
+// a mean over no rays, a set that was not timed.
+nlohmann::ordered_json finite_or_null(double x);
+
 // Writes `rows` (objects) as CSV with the given columns; a missing or null value is an empty field.
 void write_csv(const std::string& path, const std::vector<std::string>& columns,
                const nlohmann::ordered_json& rows);

@@ -15,6 +15,15 @@ namespace epobvh {
 enum class FitTarget { counts, time };
 const char* to_string(FitTarget target);
 
+// The results column m is read from for a target, the factor into the fit's unit, and what to
+// tell someone whose results lack it.
+struct FitTargetColumn {
+  const char* column;
+  double scale;
+  const char* hint;
+};
+FitTargetColumn target_column(FitTarget target);
+
 // The rows of one (scene, ray type) pair: the population one fit is made from.
 struct FitGroup {
   std::string scene, rays;

@@ -1,12 +1,9 @@
 #include "epobvh/metrics/fast_traversal.h"
 
-#include <fmt/format.h>
-
 #include <limits>
 
-#include "epobvh/core/error.h"
-#include "epobvh/core/walk.h"
 #include "epobvh/metrics/watertight.h"
+#include "kernel_setup.h"
 #include "slab.h"
 #include "traversal_stack.h"
 
@@ -76,18 +73,9 @@ struct PairSlab {
 }  // namespace
 
 FastTraverser::FastTraverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
-    : ids_(bvh.refs) {
-  if (bvh.nodes.empty()) throw InputError("cannot trace an empty tree");
-  walk_proper_tree(bvh, "cannot trace the tree", [&](const WalkNode& w) {
-    if (bvh.nodes[w.index].is_leaf()) depth_ = std::max(depth_, w.depth);
-  });
-  tris_.reserve(ids_.size());
-  for (std::uint32_t id : ids_) {
-    if (id >= triangles.size())
-      throw InputError(
-          fmt::format("tree refers to triangle {} of a scene of {}", id, triangles.size()));
-    tris_.push_back(triangles[id]);
-  }
+    : depth_(detail::leaf_depth(bvh)),
+      tris_(detail::triangles_in_reference_order(bvh.refs, triangles)),
+      ids_(bvh.refs) {
   // Inner node i of the binary tree becomes nodes_[rank[i]]; the order does not matter to the
   // traversal, which follows the same children in the same order either way.
   std::vector<std::uint32_t> rank(bvh.nodes.size(), 0);

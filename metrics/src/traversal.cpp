@@ -1,30 +1,17 @@
 #include "epobvh/metrics/traversal.h"
 
-#include <fmt/format.h>
-
-#include "epobvh/core/error.h"
-#include "epobvh/core/walk.h"
 #include "epobvh/metrics/watertight.h"
+#include "kernel_setup.h"
 #include "slab.h"
 #include "traversal_stack.h"
 
 namespace epobvh {
 
 Traverser::Traverser(const Bvh& bvh, const std::vector<Triangle>& triangles)
-    : nodes_(bvh.nodes), ids_(bvh.refs) {
-  if (nodes_.empty()) throw InputError("cannot trace an empty tree");
-  // The deepest leaf sizes the traversal stack.
-  walk_proper_tree(bvh, "cannot trace the tree", [&](const WalkNode& w) {
-    if (nodes_[w.index].is_leaf()) depth_ = std::max(depth_, w.depth);
-  });
-  tris_.reserve(ids_.size());
-  for (std::uint32_t id : ids_) {
-    if (id >= triangles.size())
-      throw InputError(
-          fmt::format("tree refers to triangle {} of a scene of {}", id, triangles.size()));
-    tris_.push_back(triangles[id]);
-  }
-}
+    : depth_(detail::leaf_depth(bvh)),
+      nodes_(bvh.nodes),
+      tris_(detail::triangles_in_reference_order(bvh.refs, triangles)),
+      ids_(bvh.refs) {}
 
 Hit Traverser::intersect(const Ray& ray, RayCounts& counts) const {
   return trace<false>(ray, counts);

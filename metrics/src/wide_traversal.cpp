@@ -4,6 +4,7 @@
 
 #include "epobvh/core/error.h"
 #include "epobvh/metrics/watertight.h"
+#include "kernel_setup.h"
 #include "slab.h"
 #include "traversal_stack.h"
 
@@ -21,13 +22,7 @@ WideTraverser::WideTraverser(const WideBvh& wide, const std::vector<Triangle>& t
     for (std::uint32_t s = 0; s < n.slots(); ++s)
       if (!n.leaf(s)) depth[n.child[s]] = depth[i] + 1;
   }
-  tris_.reserve(wide.refs.size());
-  for (std::uint32_t id : wide.refs) {
-    if (id >= triangles.size())
-      throw InputError(
-          fmt::format("tree refers to triangle {} of a scene of {}", id, triangles.size()));
-    tris_.push_back(triangles[id]);
-  }
+  tris_ = detail::triangles_in_reference_order(wide.refs, triangles);
 }
 
 Hit WideTraverser::intersect(const Ray& ray, RayCounts& counts) const {

@@ -53,12 +53,13 @@ class FastTraverser {
   template <bool AnyHit>
   Hit trace_with_stack(const Ray& ray, StackEntry* stack) const;
 
+  // First, so that the tree is checked before anything else is read.
+  std::uint32_t depth_ = 0;  // inner nodes on the longest root-leaf path
   std::vector<Node> nodes_;
   Boxf root_bounds_;
   Child root_{0, 0};
   std::vector<Triangle> tris_;      // tris_[k] = triangles[bvh.refs[k]]
   std::vector<std::uint32_t> ids_;  // bvh.refs
-  std::uint32_t depth_ = 0;         // inner nodes on the longest root-leaf path
 };
 
 }  // namespace epobvh

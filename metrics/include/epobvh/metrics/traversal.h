@@ -59,10 +59,11 @@ class Traverser {
   template <bool AnyHit>
   Hit trace_with_stack(const Ray& ray, RayCounts& counts, TraversalStackEntry* stack) const;
 
+  // First, so that the tree is checked before its references are read.
+  std::uint32_t depth_ = 0;  // inner nodes on the longest root-leaf path
   std::vector<BvhNode> nodes_;
   std::vector<Triangle> tris_;      // tris_[k] = triangles[bvh.refs[k]]
   std::vector<std::uint32_t> ids_;  // bvh.refs
-  std::uint32_t depth_ = 0;         // inner nodes on the longest root-leaf path
 };
 
 }  // namespace epobvh

@@ -88,7 +88,8 @@ FitTarget parse_cost(const std::string& s) {
 
 void add_fit_command(CLI::App& app) {
   struct Args {
-    std::string csv, scene, rays, loss = "none", cost = "counts", population = "all", json;
+    std::string csv, scene, rays, ray_seed, loss = "none", cost = "counts", population = "all",
+                                            json;
     std::vector<std::string> terms;
     double loss_scale = 0;
     bool no_intercept = false;
@@ -100,6 +101,8 @@ void add_fit_command(CLI::App& app) {
   add_input_file(*cmd, "RESULTS", args->csv, "a results.csv of `epobvh experiment run`");
   cmd->add_option("--scene", args->scene, "only this scene (default: every scene)");
   cmd->add_option("--rays", args->rays, "only this ray type: diffuse, primary, ao (default: all)");
+  cmd->add_option("--ray-seed", args->ray_seed,
+                  "only the ray sets of this seed (column ray_seed; default: every set)");
   cmd->add_option("--loss", args->loss, "none, huber or cauchy")->capture_default_str();
   cmd->add_option("--cost", args->cost,
                   "the measured cost m to fit: counts (m_mean, c_t inner + c_i tris per ray) or "
@@ -138,25 +141,30 @@ void add_fit_command(CLI::App& app) {
       scenes.insert(g.scene);
       ray_types.insert(g.rays);
       if ((!args->scene.empty() && g.scene != args->scene) ||
-          (!args->rays.empty() && g.rays != args->rays))
+          (!args->rays.empty() && g.rays != args->rays) ||
+          (!args->ray_seed.empty() && g.ray_seed != args->ray_seed))
         continue;
       ++fitted;
       g.rows = select_population(g.rows, population);
-      fmt::print("## {} / {} ({} trees, population {})\n", g.scene, g.rays, g.rows.size(),
+      const std::string set =
+          g.ray_seed.empty() ? g.rays : fmt::format("{} seed {}", g.rays, g.ray_seed);
+      fmt::print("## {} / {} ({} trees, population {})\n", g.scene, set, g.rows.size(),
                  args->population);
       try {
         const FitResult f = fit_alpha(g.rows, o);
         fmt::print("{}\n", fit_report_text(f));
         fits.push_back({{"scene", g.scene},
                         {"rays", g.rays},
+                        {"ray_seed", g.ray_seed},
                         {"cost", args->cost},
                         {"population", args->population},
                         {"fit", to_json(f)}});
       } catch (const InputError& e) {
         // One population that cannot be fitted does not hide the others' fits.
         fmt::print("cannot fit: {}\n\n", e.what());
-        fits.push_back({{"scene", g.scene}, {"rays", g.rays}, {"error", e.what()}});
-        failed.push_back(g.scene + " / " + g.rays);
+        fits.push_back(
+            {{"scene", g.scene}, {"rays", g.rays}, {"ray_seed", g.ray_seed}, {"error", e.what()}});
+        failed.push_back(g.scene + " / " + set);
       }
     }
     if (fitted == 0)

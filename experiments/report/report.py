@@ -59,6 +59,13 @@ def pm(v, se, digits=3):
     return f"{v:.{digits}f} ± {se:.{digits}f}"
 
 
+def interval(lo, hi, digits=3):
+    """'[lo, hi]'; blank when either end is missing."""
+    if any(v is None or (isinstance(v, float) and math.isnan(v)) for v in (lo, hi)):
+        return ""
+    return f"[{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
 # ---------------------------------------------------------------------------------------------
 # Tables: one list of header strings and rows of cell strings, written as Markdown and LaTeX.
 
@@ -122,13 +129,73 @@ def load(results_dir):
     return results, fits, run
 
 
+def first_seed(df):
+    """The rows of each ray type's first seed: what the per-tree tables and plots show when a type
+    has several seeds (the fits of the others are in the fit and seed tables)."""
+    if df.empty or "ray_seed" not in df:
+        return df
+    return df[df["ray_seed"] == df.groupby("rays")["ray_seed"].transform("first")]
+
+
 def fit_of(fits, scene, rays):
     if fits.empty:
         return None
-    sel = fits[(fits["scene"] == scene) & (fits["rays"] == rays)]
+    sel = first_seed(fits[(fits["scene"] == scene) & (fits["rays"] == rays)])
     if sel.empty or pd.isna(sel.iloc[0].get("alpha")):
         return None
     return sel.iloc[0]
+
+
+def seed_table(fits):
+    """alpha of each ray type fitted once per seed: its spread is what the choice of rays moves."""
+    header = ["scene", "rays", "seeds", "α per seed", "spread", "α (time) per seed",
+              "spread (time)"]
+    rows, records = [], []
+    for (scene, rays), g in fits.groupby(["scene", "rays"], sort=False):
+        if len(g) < 2:
+            continue
+        record = {"scene": scene, "rays": rays, "seeds": len(g)}
+        row = [scene, rays, str(len(g))]
+        for col in ("alpha", "time_alpha"):
+            a = g[col] if col in g else pd.Series(dtype=float)
+            spread = a.max() - a.min() if a.notna().all() else float("nan")
+            record[col + "_mean"] = a.mean()
+            record[col + "_spread"] = spread
+            row += [", ".join(fmt(v) for v in a), fmt(spread)]
+        rows.append(row)
+        records.append(record)
+    return header, rows, ["l", "l"] + ["r"] * (len(header) - 2), pd.DataFrame(records)
+
+
+def is_epo_baseline(r):
+    """The epo builder at alpha = 0 with object splits only: its own SAH tree, the baseline its
+    EPO-aware trees are measured against."""
+    return (r["builder"] == "epo" and r["alpha"] == 0 and str(r["spatial_splits"]).lower() != "true"
+            and not (r["presplit_budget"] > 0))
+
+
+def epo_gain_table(results, fits):
+    """Per scene and ray type (first seed): each epo tree's measured cost and its predicted cost
+    (p with the fitted alpha, and SAH alone) relative to the epo builder's SAH tree."""
+    header = ["scene", "rays", "tree", "m / m₀", "p / p₀", "SAH / SAH₀", "p's error"]
+    rows, records = [], []
+    for (scene, rays), g in first_seed(results).groupby(["scene", "rays"], sort=False):
+        base = g[g.apply(is_epo_baseline, axis=1)]
+        f = fit_of(fits, scene, rays)
+        if base.empty or f is None:
+            continue
+        b = base.iloc[0]
+        alpha = f["alpha"]
+        p0 = (1 - alpha) * b["sah"] + alpha * b["epo"]
+        for _, r in g[(g["builder"] == "epo") & (g["tree"] != b["tree"])].iterrows():
+            measured = r["m_mean"] / b["m_mean"]
+            predicted = ((1 - alpha) * r["sah"] + alpha * r["epo"]) / p0
+            records.append({"scene": scene, "rays": rays, "tree": r["tree"],
+                            "measured": measured, "predicted": predicted,
+                            "sah_ratio": r["sah"] / b["sah"]})
+            rows.append([scene, rays, r["tree"], fmt(measured), fmt(predicted),
+                         fmt(r["sah"] / b["sah"]), fmt(predicted - measured)])
+    return header, rows, ["l", "l", "l"] + ["r"] * (len(header) - 3), pd.DataFrame(records)
 
 
 def ray_types(results):
@@ -160,44 +227,51 @@ def tree_table(results, scene):
 
 
 def population_table(populations):
-    header = ["scene", "rays", "population", "trees", "α", "R²", "r(m, SAH)", "r(m, EPO)",
-              "r(m, p)", "LOO p", "LOO SAH", "p beats SAH"]
+    header = ["scene", "rays", "seed", "population", "trees", "α", "R²", "r(m, SAH)",
+              "r(m, EPO)", "r(m, p)", "LOO p", "LOO SAH", "p beats SAH"]
     rows = []
     for _, p in populations.iterrows():
         beats = p.get("p_beats_sah")
         verdict = "" if pd.isna(beats) else ("yes" if str(beats).lower() == "true" else "no")
-        rows.append([p["scene"], p["rays"], p["population"], str(int(p["trees"])),
+        rows.append([p["scene"], p["rays"], str(p["ray_seed"]), p["population"],
+                     str(int(p["trees"])),
                      pm(p.get("alpha"), p.get("alpha_se")), fmt(p.get("r2")),
                      fmt(p.get("pearson_sah")), fmt(p.get("pearson_epo")), fmt(p.get("pearson_p")),
                      fmt(p.get("loo_p"), 4), fmt(p.get("loo_sah"), 4), verdict])
-    return header, rows, ["l", "l", "l"] + ["r"] * (len(header) - 3)
+    return header, rows, ["l", "l", "r", "l"] + ["r"] * (len(header) - 4)
 
 
 def term_table(terms):
-    header = ["scene", "rays", "population", "term", "partial R²", "ΔAICc", "LOO", "b"]
-    rows = [[t["scene"], t["rays"], t["population"], t["term"], fmt(t.get("partial_r2")),
+    header = ["scene", "rays", "seed", "population", "term", "partial R²", "ΔAICc", "LOO", "b"]
+    rows = [[t["scene"], t["rays"], str(t["ray_seed"]), t["population"], t["term"],
+             fmt(t.get("partial_r2")),
              fmt(t.get("delta_aicc"), 1), fmt(t.get("loo"), 4), pm(t.get("b"), t.get("b_se"))]
             for _, t in terms.iterrows()]
-    return header, rows, ["l", "l", "l", "l"] + ["r"] * (len(header) - 4)
+    return header, rows, ["l", "l", "r", "l", "l"] + ["r"] * (len(header) - 5)
 
 
 def fit_table(fits):
-    header = ["scene", "rays", "trees", "α", "k", "R²", "r(m, SAH)", "r(m, EPO)",
-              "r(m, p)", "ρ(m, p)", "LOO rel. err.", "α with c0", "c0", "ΔAICc",
-              "α (time)", "R² (time)"]
+    header = ["scene", "rays", "seed", "trees", "α", "α 95% (boot.)", "k", "R²", "r(m, SAH)",
+              "r(m, EPO)", "r(m, p)", "ρ(m, p)", "LOO rel. err.", "α with c0", "c0", "ΔAICc",
+              "α (time)", "α (time) 95%", "R² (time)"]
     rows = []
     for _, f in fits.iterrows():
         if pd.isna(f.get("alpha")):
-            rows.append([f["scene"], f["rays"], str(f["trees"])] + [""] * (len(header) - 3))
+            rows.append([f["scene"], f["rays"], str(f["ray_seed"]), str(f["trees"])] +
+                        [""] * (len(header) - 4))
             continue
         rows.append([
-            f["scene"], f["rays"], str(int(f["trees"])),
-            pm(f["alpha"], f.get("alpha_se")), pm(f["k"], f.get("k_se")), fmt(f["r2"]),
+            f["scene"], f["rays"], str(f["ray_seed"]), str(int(f["trees"])),
+            pm(f["alpha"], f.get("alpha_se")),
+            interval(f.get("alpha_boot_lo"), f.get("alpha_boot_hi")),
+            pm(f["k"], f.get("k_se")), fmt(f["r2"]),
             fmt(f["pearson_sah"]), fmt(f["pearson_epo"]), fmt(f["pearson_p"]),
             fmt(f["spearman_p"]), fmt(f.get("loo_mean_relative_error")),
             pm(f.get("intercept_alpha"), f.get("intercept_alpha_se")),
             pm(f.get("intercept_c0"), f.get("intercept_c0_se"), 2), fmt(f.get("delta_aicc"), 2),
-            pm(f.get("time_alpha"), f.get("time_alpha_se")), fmt(f.get("time_r2")),
+            pm(f.get("time_alpha"), f.get("time_alpha_se")),
+            interval(f.get("time_alpha_boot_lo"), f.get("time_alpha_boot_hi")),
+            fmt(f.get("time_r2")),
         ])
     return header, rows, ["l", "l"] + ["r"] * (len(header) - 2)
 
@@ -254,7 +328,7 @@ def plot_predicted(results, fits, scene, path):
 
 def plot_alpha(fits, path):
     """alpha with its standard error per scene, one marker per ray type."""
-    ok = fits[fits["alpha"].notna()] if not fits.empty else fits
+    ok = first_seed(fits[fits["alpha"].notna()]) if not fits.empty else fits
     if ok.empty:
         return False
     scene_list = list(dict.fromkeys(ok["scene"]))
@@ -363,7 +437,8 @@ def main():
     results_dir = sys.argv[1]
     if not os.path.exists(os.path.join(results_dir, "results.csv")):
         sys.exit(f"report.py: {results_dir}/results.csv: no results (run `epobvh experiment run`)")
-    results, fits, run = load(results_dir)
+    all_results, fits, run = load(results_dir)
+    results = first_seed(all_results)
     out = os.path.join(results_dir, "report")
     for sub in ("", "tables", "plots"):
         os.makedirs(os.path.join(out, sub), exist_ok=True)
@@ -374,9 +449,10 @@ def main():
     n_trees = run.get("trees", results["tree"].nunique())
     rays_desc = ", ".join(f"{r['type']} ({r['count']:,} rays, seed {r['seed']})"
                           for r in run.get("rays", []))
+    n_sets = len(run.get("rays", [])) or len(ray_types(results))
     md.append(
-        f"{len(scenes(results))} scenes x {n_trees} trees x {len(ray_types(results))} ray types "
-        f"= {len(results)} rows. Ray sets: {rays_desc}. Cost constants c_t = {run.get('ct')}, "
+        f"{len(scenes(results))} scenes x {n_trees} trees x {n_sets} ray sets "
+        f"= {len(all_results)} rows. Ray sets: {rays_desc}. Cost constants c_t = {run.get('ct')}, "
         f"c_i = {run.get('ci')}. The last run computed {run.get('computed')} of "
         f"{run.get('cells')} cells in {run.get('seconds', 0):.0f} s with "
         f"{run.get('threads') or run.get('hardware_threads')} threads "
@@ -407,6 +483,24 @@ def main():
             md.append("\n" + "\n".join(notes) + "\n")
     if plot_alpha(fits, os.path.join(out, "plots", "alpha.png")):
         md.append("\n![alpha per scene and ray type](plots/alpha.png)\n")
+    if not fits.empty:
+        h, rows, al, seeds = seed_table(fits)
+        if rows:
+            md.append("## α across ray seeds\n")
+            md.append("Each random ray set drawn with several seeds, α fitted to each on the same "
+                      "trees; the spread is max − min. Primary rays go through the pixel centres "
+                      "and have no seed.\n")
+            md.append(markdown_table(h, rows, al))
+            seeds.to_csv(os.path.join(out, "tables", "seeds.csv"), index=False)
+        h, rows, al, gains = epo_gain_table(all_results, fits)
+        if rows:
+            md.append("\n## The epo builder: measured gain against p's prediction\n")
+            md.append("Each epo tree against the epo builder's α = 0 object-split tree (its own SAH "
+                      "tree), first seed of each ray type: measured m / m₀, p / p₀ with the "
+                      "scene's fitted α, and SAH / SAH₀ (what SAH alone predicts). p's error is "
+                      "p / p₀ − m / m₀.\n")
+            md.append(markdown_table(h, rows, al))
+            gains.to_csv(os.path.join(out, "tables", "epo_gain.csv"), index=False)
 
     populations = read_optional_csv(results_dir, "populations.csv")
     if not populations.empty:

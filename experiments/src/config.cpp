@@ -477,15 +477,21 @@ ExperimentConfig parse_config_text(std::string_view text, const std::string& fil
                 fmt::format("duplicate scene name '{}'", c.scenes.back().name));
   }
 
-  std::set<std::string> ray_types;
+  // Results are keyed by ray type and seed; primary rays go through the pixel centres, so a seed
+  // would not make a second primary set differ.
+  std::set<std::pair<std::string, std::uint64_t>> ray_keys;
   const auto rays = tables(top, "rays", true);
   for (std::size_t i = 0; i < rays.size(); ++i) {
     c.rays.push_back(read_rays(file, *rays[i], i));
-    if (!ray_types.insert(c.rays.back().type).second)
+    const RaySetEntry& e = c.rays.back();
+    if (!ray_keys.insert({e.type, e.type == "primary" ? 0 : e.seed}).second)
       Reader(file, *rays[i], where("rays", i))
           .fail(rays[i]->get("type"), "type",
-                fmt::format("a second ray set of type '{}': results are keyed by ray type",
-                            c.rays.back().type));
+                e.type == "primary"
+                    ? std::string("a second primary ray set: primary rays have no seed to vary")
+                    : fmt::format("a second ray set of type '{}' with seed {}: results are "
+                                  "keyed by ray type and seed",
+                                  e.type, e.seed));
   }
 
   std::vector<TreeSpec> all;

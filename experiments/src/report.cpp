@@ -9,9 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
+#include <tuple>
 
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/results.h"
+#include "epobvh/fit/bootstrap.h"
 #include "epobvh/fit/fit.h"
 #include "epobvh/fit/fit_csv.h"
 #include "epobvh/fit/populations.h"
@@ -19,6 +22,22 @@
 namespace epobvh {
 
 namespace {
+
+// alpha's 95% bootstrap interval over trees, as the columns `prefix`alpha_boot_lo and _hi; empty
+// when too few resamples can be fitted, and the `prefix`note says so.
+void add_bootstrap(nlohmann::ordered_json& g, const std::vector<FitRow>& rows,
+                   const std::string& prefix) {
+  g[prefix + "alpha_boot_lo"] = nullptr;
+  g[prefix + "alpha_boot_hi"] = nullptr;
+  try {
+    const BootstrapInterval b = bootstrap_alpha(rows);
+    g[prefix + "alpha_boot_lo"] = finite_or_null(b.lo);
+    g[prefix + "alpha_boot_hi"] = finite_or_null(b.hi);
+  } catch (const InputError& e) {
+    const std::string note = g.value(prefix + "note", std::string());
+    g[prefix + "note"] = note.empty() ? e.what() : note + "; " + e.what();
+  }
+}
 
 // The fit of the same trees to the timing kernel's time per ray (in ns), beside the counts' fit:
 // its columns are empty when the rows were not timed.
@@ -29,6 +48,7 @@ void add_time_fit(nlohmann::ordered_json& g, const std::vector<FitRow>& timed) {
     const ModelFit p = fit_model(timed, false);
     g["time_alpha"] = finite_or_null(p.alpha);
     g["time_alpha_se"] = finite_or_null(p.alpha_se);
+    add_bootstrap(g, timed, "time_");
     g["time_k"] = finite_or_null(p.k);
     g["time_r2"] = finite_or_null(p.r2);
     g["time_pearson_p"] = finite_or_null(p.predictor.pearson);
@@ -38,14 +58,14 @@ void add_time_fit(nlohmann::ordered_json& g, const std::vector<FitRow>& timed) {
   }
 }
 
-nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays,
-                               const std::vector<FitRow>& population,
-                               const std::vector<FitRow>& timed) {
+nlohmann::ordered_json fit_row(const FitGroup& counted, const FitGroup& timed) {
+  const std::vector<FitRow>& population = counted.rows;
   nlohmann::ordered_json g;
-  g["scene"] = scene;
-  g["rays"] = rays;
+  g["scene"] = counted.scene;
+  g["rays"] = counted.rays;
+  g["ray_seed"] = std::stoull(counted.ray_seed);
   g["trees"] = population.size();
-  add_time_fit(g, timed);
+  add_time_fit(g, timed.rows);
   FitResult f;
   try {
     f = fit_alpha(population);
@@ -56,6 +76,7 @@ nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays
   const ModelFit& p = f.proportional;
   g["alpha"] = finite_or_null(p.alpha);
   g["alpha_se"] = finite_or_null(p.alpha_se);
+  g["alpha_boot_lo"] = g["alpha_boot_hi"] = nullptr;  // in the columns' order; set below
   g["k"] = finite_or_null(p.k);
   g["k_se"] = finite_or_null(p.k_se);
   g["alpha_at_bound"] = p.alpha_at_bound;
@@ -80,15 +101,19 @@ nlohmann::ordered_json fit_row(const std::string& scene, const std::string& rays
     g["intercept_preferred"] = f.intercept_preferred;
   }
   g["note"] = f.preference;
+  add_bootstrap(g, population, "");
   return g;
 }
 
 const std::vector<std::string>& fit_columns() {
   static const std::vector<std::string> c = {"scene",
                                              "rays",
+                                             "ray_seed",
                                              "trees",
                                              "alpha",
                                              "alpha_se",
+                                             "alpha_boot_lo",
+                                             "alpha_boot_hi",
                                              "k",
                                              "k_se",
                                              "alpha_at_bound",
@@ -112,6 +137,8 @@ const std::vector<std::string>& fit_columns() {
                                              "note",
                                              "time_alpha",
                                              "time_alpha_se",
+                                             "time_alpha_boot_lo",
+                                             "time_alpha_boot_hi",
                                              "time_k",
                                              "time_r2",
                                              "time_pearson_p",
@@ -134,15 +161,16 @@ const std::vector<std::string>& candidate_terms() {
 
 const std::vector<std::string>& population_columns() {
   static const std::vector<std::string> c = {
-      "scene",       "rays",        "population", "trees", "alpha",   "alpha_se",    "r2",
-      "pearson_sah", "pearson_epo", "pearson_p",  "loo_p", "loo_sah", "p_beats_sah", "note"};
+      "scene",     "rays",     "ray_seed", "population",  "trees",
+      "alpha",     "alpha_se", "r2",       "pearson_sah", "pearson_epo",
+      "pearson_p", "loo_p",    "loo_sah",  "p_beats_sah", "note"};
   return c;
 }
 
 const std::vector<std::string>& term_columns() {
-  static const std::vector<std::string> c = {"scene", "rays",       "population", "trees",
-                                             "term",  "partial_r2", "delta_aicc", "loo",
-                                             "b",     "b_se",       "note"};
+  static const std::vector<std::string> c = {"scene", "rays", "ray_seed",   "population",
+                                             "trees", "term", "partial_r2", "delta_aicc",
+                                             "loo",   "b",    "b_se",       "note"};
   return c;
 }
 
@@ -169,8 +197,10 @@ std::vector<std::string> available_terms(std::vector<FitRow>& rows) {
 void add_population(const FitGroup& g, Population population, nlohmann::ordered_json& populations,
                     nlohmann::ordered_json& terms) {
   std::vector<FitRow> rows = select_population(g.rows, population);
+  const std::uint64_t seed = std::stoull(g.ray_seed);
   nlohmann::ordered_json p = {{"scene", g.scene},
                               {"rays", g.rays},
+                              {"ray_seed", seed},
                               {"population", to_string(population)},
                               {"trees", rows.size()}};
   const std::vector<std::string> names = available_terms(rows);
@@ -186,11 +216,9 @@ void add_population(const FitGroup& g, Population population, nlohmann::ordered_
     p["loo_sah"] = finite_or_null(c.sah.loo_mean_relative_error);
     p["p_beats_sah"] = c.p_beats_sah;
     for (const TermGain& t : term_gains(rows, names)) {
-      nlohmann::ordered_json row = {{"scene", g.scene},
-                                    {"rays", g.rays},
-                                    {"population", p["population"]},
-                                    {"trees", rows.size()},
-                                    {"term", t.term}};
+      nlohmann::ordered_json row = {{"scene", g.scene},     {"rays", g.rays},
+                                    {"ray_seed", seed},     {"population", p["population"]},
+                                    {"trees", rows.size()}, {"term", t.term}};
       if (t.note.empty()) {
         row["partial_r2"] = finite_or_null(t.partial_r2);
         row["delta_aicc"] = finite_or_null(t.delta_aicc);
@@ -215,17 +243,19 @@ double number_or_nan(const nlohmann::ordered_json& row, const std::string& key) 
   return v != row.end() && v->is_number() ? v->get<double>() : fit_nan;
 }
 
-// The results' rows as the fits read them, grouped by (scene, ray type) in order of appearance:
+// The results' rows as the fits read them, grouped by (scene, ray type, ray seed) in order of
+// appearance:
 // m is m_mean, or with FitTarget::time the one-thread time per ray in ns (NaN where the set was
 // not timed); with `terms`, every candidate term's value (NaN where the row has none).
 std::vector<FitGroup> groups_of(const nlohmann::ordered_json& rows, FitTarget target, bool terms) {
   std::vector<FitGroup> groups;
-  std::map<std::pair<std::string, std::string>, std::size_t> index;
+  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> index;
   for (const auto& r : rows) {
     const auto key =
-        std::make_pair(r.at("scene").get<std::string>(), r.at("rays").get<std::string>());
+        std::make_tuple(r.at("scene").get<std::string>(), r.at("rays").get<std::string>(),
+                        std::to_string(r.at("ray_seed").get<std::uint64_t>()));
     const auto [it, fresh] = index.try_emplace(key, groups.size());
-    if (fresh) groups.push_back({key.first, key.second, {}});
+    if (fresh) groups.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), {}});
     FitRow f;
     f.sah = r.at("sah").get<double>();
     f.epo = r.at("epo").get<double>();
@@ -276,8 +306,7 @@ nlohmann::ordered_json fit_groups(const nlohmann::ordered_json& rows) {
   const std::vector<FitGroup> counted = groups_of(rows, FitTarget::counts, false);
   const std::vector<FitGroup> timed = groups_of(rows, FitTarget::time, false);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < counted.size(); ++i)
-    out.push_back(fit_row(counted[i].scene, counted[i].rays, counted[i].rows, timed[i].rows));
+  for (std::size_t i = 0; i < counted.size(); ++i) out.push_back(fit_row(counted[i], timed[i]));
   return out;
 }
 

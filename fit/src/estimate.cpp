@@ -176,9 +176,8 @@ class QuietGlog {
   int saved_;
 };
 
-// Whether the cost's gradient in the free parameters (O(1) in the scaled units) vanishes where
-// Ceres stopped. Started at the linear least-squares optimum (initial_guess), Levenberg-Marquardt
-// may find no step it can take at all and stop as a failure; the point is then the optimum.
+// Whether the cost's gradient in the free parameters (O(1) in the scaled units) vanishes at the
+// current point.
 bool stationary(ceres::Problem& problem) {
   double cost = 0;
   std::vector<double> gradient;
@@ -187,6 +186,36 @@ bool stationary(ceres::Problem& problem) {
   for (double g : gradient) largest = std::max(largest, std::abs(g));
   return std::isfinite(cost) && largest <= 1e-9;
 }
+
+// The parameter values after each successful step. Ceres hands back the starting point when it
+// stops as a failure, and Levenberg-Marquardt does stop so: at the optimum (or started there) it
+// finds no step it can take, and after a few such "invalid steps" gives up. The last successful
+// step is then the optimum, which solve() restores and checks.
+class LastAccepted : public ceres::IterationCallback {
+ public:
+  explicit LastAccepted(ceres::Problem& problem) : problem_(problem) {
+    problem.GetParameterBlocks(&blocks_);
+    record();
+  }
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.step_is_successful) record();
+    return ceres::SOLVER_CONTINUE;
+  }
+  void restore() const {
+    std::size_t i = 0;
+    for (double* b : blocks_)
+      for (int j = 0; j < problem_.ParameterBlockSize(b); ++j) b[j] = values_[i++];
+  }
+
+ private:
+  void record() {
+    values_.clear();
+    for (double* b : blocks_) values_.insert(values_.end(), b, b + problem_.ParameterBlockSize(b));
+  }
+  ceres::Problem& problem_;
+  std::vector<double*> blocks_;
+  std::vector<double> values_;
+};
 
 ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
   ceres::Solver::Options options;
@@ -198,13 +227,22 @@ ceres::Solver::Summary solve(ceres::Problem& problem, int max_iterations) {
   options.parameter_tolerance = 1e-16;
   options.gradient_tolerance = 1e-16;
   options.logging_type = ceres::SILENT;
+  // The callback reads the iterate from the parameter blocks.
+  options.update_state_every_iteration = true;
+  LastAccepted last(problem);
+  options.callbacks.push_back(&last);
   ceres::Solver::Summary summary;
   {
     const QuietGlog quiet;
     ceres::Solve(options, &problem, &summary);
   }
-  if (!summary.IsSolutionUsable() && !stationary(problem))
-    throw std::runtime_error(fmt::format("fit: Ceres failed: {}", summary.message));
+  if (!summary.IsSolutionUsable()) {
+    last.restore();
+    if (!stationary(problem))
+      throw std::runtime_error(fmt::format("fit: Ceres failed: {}", summary.message));
+    problem.Evaluate(ceres::Problem::EvaluateOptions(), &summary.final_cost, nullptr, nullptr,
+                     nullptr);
+  }
   return summary;
 }
 

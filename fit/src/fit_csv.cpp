@@ -14,6 +14,7 @@
 #include <optional>
 #include <set>
 #include <string_view>
+#include <tuple>
 
 #include "epobvh/core/error.h"
 
@@ -125,6 +126,7 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
                     epo_c = *c.find("epo"), m_c = *c.find(target.column);
   const std::optional<std::size_t> weight_c = c.find("weight"), tree_c = c.find("tree");
   const std::optional<std::size_t> refs_c = c.find("refs"), triangles_c = c.find("triangles");
+  const std::optional<std::size_t> seed_c = c.find("ray_seed");
   std::vector<std::size_t> term_c;
   for (const std::string& t : terms) {
     const auto found = c.find(t);
@@ -133,7 +135,7 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
   }
 
   std::vector<FitGroup> groups;
-  std::map<std::pair<std::string, std::string>, std::size_t> group_of;
+  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> group_of;
   for (std::size_t number_of_line = 2; std::getline(in, line); ++number_of_line) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty()) continue;
@@ -155,8 +157,9 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
       r.split_references =
           number(f, *refs_c, "refs", where) > number(f, *triangles_c, "triangles", where);
     r.label = tree_c ? f[*tree_c] : where;
-    const auto [it, added] = group_of.try_emplace({f[scene_c], f[rays_c]}, groups.size());
-    if (added) groups.push_back({f[scene_c], f[rays_c], {}});
+    const std::string seed = seed_c ? f[*seed_c] : std::string();
+    const auto [it, added] = group_of.try_emplace({f[scene_c], f[rays_c], seed}, groups.size());
+    if (added) groups.push_back({f[scene_c], f[rays_c], seed, {}});
     groups[it->second].rows.push_back(std::move(r));
   }
   if (groups.empty()) throw InputError(fmt::format("{}: no rows after the header", path));
@@ -165,17 +168,28 @@ std::vector<FitGroup> read_fit_groups_csv(const std::string& path, FitTarget fit
 
 std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
                                       const std::string& rays, FitTarget target,
-                                      const std::vector<std::string>& terms) {
+                                      const std::vector<std::string>& terms,
+                                      const std::string& ray_seed) {
   std::vector<FitGroup> groups = read_fit_groups_csv(path, target, terms);
   std::set<std::string> scenes, ray_types;
+  std::vector<FitGroup*> matching;
   for (FitGroup& g : groups) {
-    if (g.scene == scene && g.rays == rays) return std::move(g.rows);
+    if (g.scene == scene && g.rays == rays && (ray_seed.empty() || g.ray_seed == ray_seed))
+      matching.push_back(&g);
     scenes.insert(g.scene);
     ray_types.insert(g.rays);
   }
-  throw InputError(fmt::format("{}: no row has scene '{}' and rays '{}' (scenes: {}; rays: {})",
-                               path, scene, rays, fmt::join(scenes, ", "),
-                               fmt::join(ray_types, ", ")));
+  if (matching.size() == 1) return std::move(matching.front()->rows);
+  if (matching.empty())
+    throw InputError(fmt::format("{}: no row has scene '{}' and rays '{}'{} (scenes: {}; rays: {})",
+                                 path, scene, rays,
+                                 ray_seed.empty() ? "" : fmt::format(" and ray_seed {}", ray_seed),
+                                 fmt::join(scenes, ", "), fmt::join(ray_types, ", ")));
+  std::vector<std::string> seeds;
+  for (const FitGroup* g : matching) seeds.push_back(g->ray_seed);
+  throw InputError(
+      fmt::format("{}: scene '{}' has {} ray sets of rays '{}' (ray_seed {}): name one", path,
+                  scene, matching.size(), rays, fmt::join(seeds, ", ")));
 }
 
 }  // namespace epobvh

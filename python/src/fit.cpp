@@ -50,10 +50,11 @@ FitResult fit_columns(const py::object& sah, const py::object& epo, const py::ob
 
 // The population of one scene and ray type of a results CSV, as `epobvh fit --scene --rays`.
 FitResult fit_file(const std::string& path, const std::string& scene, const std::string& rays,
-                   const std::string& loss, double loss_scale, bool intercept, bool leave_one_out) {
+                   const std::string& ray_seed, const std::string& loss, double loss_scale,
+                   bool intercept, bool leave_one_out) {
   const FitOptions options = options_of(loss, loss_scale, intercept, leave_one_out);
   py::gil_scoped_release release;
-  return fit_alpha(read_fit_rows_csv(path, scene, rays), options);
+  return fit_alpha(read_fit_rows_csv(path, scene, rays, FitTarget::counts, {}, ray_seed), options);
 }
 
 }  // namespace
@@ -101,9 +102,10 @@ void bind_fit(py::module_& m) {
         py::arg("loss_scale") = 0.0, py::arg("intercept") = true, py::arg("leave_one_out") = true,
         "Fits alpha to columns of SAH, EPO and measured cost per ray (fit_alpha, docs/fit.md)");
   m.def("fit_csv", &fit_file, py::arg("path"), py::arg("scene"), py::arg("rays"), py::kw_only(),
-        py::arg("loss") = "none", py::arg("loss_scale") = 0.0, py::arg("intercept") = true,
-        py::arg("leave_one_out") = true,
-        "Fits alpha to the rows of one scene and ray type of a results CSV (docs/fit.md)");
+        py::arg("ray_seed") = "", py::arg("loss") = "none", py::arg("loss_scale") = 0.0,
+        py::arg("intercept") = true, py::arg("leave_one_out") = true,
+        "Fits alpha to the rows of one scene and ray set (type, and seed when the file holds "
+        "several) of a results CSV (docs/fit.md)");
 }
 
 }  // namespace epobvh::python

@@ -176,6 +176,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown ray type", scene + "[[rays]]\ntype = \"laser\"\ncount = 5\n" + sah, 4,
                 "type"},
         BadCase{"missing ray count", scene + "[[rays]]\ntype = \"ao\"\n" + sah, 3, "count"},
+        BadCase{"the same ray set twice", scene + rays + rays + sah, 7, "type"},
+        BadCase{"a second primary set, of another seed",
+                scene + "[[rays]]\ntype = \"primary\"\nwidth = 4\nheight = 4\n" +
+                    "[[rays]]\ntype = \"primary\"\nwidth = 8\nheight = 8\nseed = 5\n" + sah,
+                8, "type"},
         BadCase{"too many rays", scene + "[[rays]]\ntype = \"ao\"\ncount = 268435457\n" + sah, 5,
                 "count"},
         BadCase{"negative ray seed",
@@ -218,6 +223,14 @@ TEST(ExperimentConfig, TimingRepeats) {
   EXPECT_EQ(parse_config_text(base, "a.toml").timing_repeats, 3);
   EXPECT_EQ(parse_config_text(base + "[timing]\nrepeats = 7\n", "a.toml").timing_repeats, 7);
   EXPECT_EQ(parse_config_text(base + "[timing]\nrepeats = 0\n", "a.toml").timing_repeats, 0);
+}
+
+TEST(ExperimentConfig, AnotherSeedOfARayTypeIsAnotherSet) {
+  const ExperimentConfig c = parse_config_text(
+      scene + rays + "[[rays]]\ntype = \"diffuse\"\ncount = 10\nseed = 2\n" + sah, "s.toml");
+  ASSERT_EQ(c.rays.size(), 2u);
+  EXPECT_EQ(c.rays[0].seed, 1u);
+  EXPECT_EQ(c.rays[1].seed, 2u);
 }
 
 TEST(ExperimentConfig, RaySeedsAreExactIntegers) {

@@ -14,6 +14,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/experiments/config.h"
 #include "epobvh/experiments/run.h"
+#include "epobvh/fit/bootstrap.h"
 #include "epobvh/fit/fit.h"
 #include "epobvh/fit/populations.h"
 #include "test_support.h"
@@ -128,6 +129,54 @@ TEST(ExperimentReport, FitsEachGroupAndWritesTablesAndPlots) {
     EXPECT_EQ(read(png).substr(1, 3), "PNG") << png;
     EXPECT_NE(report.find(std::string("plots/") + plot + ".png"), std::string::npos) << plot;
   }
+}
+
+// Two seeds of diffuse rays are two ray sets: each is fitted on its own rows, its bootstrap
+// interval is bootstrap_alpha's on them, and the report compares the seeds' alpha.
+TEST(ExperimentReport, FitsEachSeedOfARayTypeAndComparesThem) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, pandas, numpy' 2>/dev/null") != 0)
+    GTEST_SKIP() << "Debian's python3-matplotlib / python3-pandas are not installed";
+  std::string two_seeds = config;
+  two_seeds.replace(
+      two_seeds.find("count = 300\n"), 12,
+      "count = 300\nseed = 4\n\n[[rays]]\ntype = \"diffuse\"\ncount = 300\nseed = 5\n");
+  test::TempDir dir;
+  const std::string out = dir.file("out");
+  run_experiment(parse_config_text(two_seeds, "r.toml"), out, {.threads = 2, .progress = nullptr});
+  const std::string md = write_report(out);
+
+  const nlohmann::json rows = nlohmann::json::parse(read(out + "/results.json"));
+  const nlohmann::json fits = nlohmann::json::parse(read(out + "/fit.json"));
+  ASSERT_EQ(fits.size(), 3u);
+  std::vector<double> diffuse_alpha;
+  for (const auto& f : fits) {
+    std::vector<FitRow> population;
+    for (const auto& r : rows)
+      if (r["rays"] == f["rays"] && r["ray_seed"] == f["ray_seed"])
+        population.push_back({r["sah"].get<double>(), r["epo"].get<double>(),
+                              r["m_mean"].get<double>(), 1.0, r["tree"].get<std::string>()});
+    ASSERT_EQ(population.size(), 10u) << f.dump();
+    EXPECT_EQ(f["alpha"].get<double>(), fit_alpha(population).proportional.alpha);
+    const BootstrapInterval b = bootstrap_alpha(population);
+    EXPECT_EQ(f["alpha_boot_lo"].get<double>(), b.lo);
+    EXPECT_EQ(f["alpha_boot_hi"].get<double>(), b.hi);
+    if (f["rays"] == "diffuse") diffuse_alpha.push_back(f["alpha"].get<double>());
+  }
+  ASSERT_EQ(diffuse_alpha.size(), 2u);
+  EXPECT_EQ(fits[0]["ray_seed"], 4);
+  EXPECT_EQ(fits[1]["ray_seed"], 5);
+
+  const std::string report = read(md);
+  EXPECT_NE(report.find("## α across ray seeds"), std::string::npos);
+  const std::string seeds = read(out + "/report/tables/seeds.csv");
+  EXPECT_NE(seeds.find("spheres,diffuse,2,"), std::string::npos) << seeds;
+  // Columns scene, rays, seeds, alpha_mean, alpha_spread: the spread is |alpha(4) - alpha(5)|.
+  std::istringstream line(seeds.substr(seeds.find("spheres,diffuse")));
+  std::vector<std::string> fields;
+  for (std::string field; std::getline(line, field, ',');) fields.push_back(field);
+  ASSERT_GE(fields.size(), 5u) << seeds;
+  EXPECT_NEAR(std::stod(fields[3]), (diffuse_alpha[0] + diffuse_alpha[1]) / 2, 1e-9) << seeds;
+  EXPECT_NEAR(std::stod(fields[4]), std::abs(diffuse_alpha[0] - diffuse_alpha[1]), 1e-9) << seeds;
 }
 
 TEST(ExperimentReport, RefusesAFolderWithoutResults) {

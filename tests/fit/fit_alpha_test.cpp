@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "epobvh/fit/fit.h"
 #include "fit_test_data.h"
@@ -118,6 +121,40 @@ TEST(FitAlpha, KOnTheBoundWhenCostFallsWithThePredictor) {
   EXPECT_NEAR(f.c0 / mean, 1, 1e-6);
   const double sigma2 = f.ssr / double(rows.size() - 3);
   EXPECT_NEAR(f.c0_se / std::sqrt(sigma2 / double(rows.size())), 1, 1e-5);
+}
+
+// Ten trees (a bootstrap resample of timed trees: few distinct SAH values, m nearly constant) on
+// which Levenberg-Marquardt reaches the optimum with alpha held at 0, then finds no step to take
+// and stops as a failure. The fit must report that optimum, not an error: alpha = 0 and the k of
+// least squares on SAH alone, checked against a brute-force scan over alpha.
+TEST(FitAlpha, AnOptimumThatCeresLeavesAsAFailure) {
+  const double sah[] = {21.394629881204086, 14.898980030786401, 16.394272519395919};
+  const double epo[] = {4.5000344112185484, 0.40207886418190025, 0.8368262373603893};
+  const std::pair<int, double> trees[] = {{0, 54},      {1, 48.1},   {1, 48.075}, {1, 50.2375},
+                                          {1, 48.6125}, {1, 48.075}, {0, 54},     {1, 48.075},
+                                          {2, 50.825},  {1, 47.85}};
+  std::vector<FitRow> rows;
+  for (const auto& [i, m] : trees) rows.push_back({sah[i], epo[i], m});
+  double best_ssr = INFINITY, best_alpha = 0, best_k = 0;
+  for (int step = 0; step <= 10000; ++step) {
+    const double alpha = step / 10000.0;
+    double pm = 0, pp = 0;
+    for (const FitRow& r : rows) {
+      const double p = (1 - alpha) * r.sah + alpha * r.epo;
+      pm += p * r.m;
+      pp += p * p;
+    }
+    const double k = std::max(0.0, pm / pp);
+    double ssr = 0;
+    for (const FitRow& r : rows)
+      ssr += std::pow(r.m - k * ((1 - alpha) * r.sah + alpha * r.epo), 2);
+    if (ssr < best_ssr) std::tie(best_ssr, best_alpha, best_k) = std::tuple(ssr, alpha, k);
+  }
+  const ModelFit f = fit_model(rows, false, {.leave_one_out = false});
+  EXPECT_EQ(best_alpha, 0);
+  EXPECT_EQ(f.alpha, 0);
+  EXPECT_NEAR(f.k, best_k, 1e-9 * best_k);
+  EXPECT_NEAR(f.ssr, best_ssr, 1e-9 * best_ssr);
 }
 
 TEST(FitAlpha, WeightsActAsRepeatedRows) {

@@ -50,6 +50,26 @@ TEST(FitCsv, SelectsSceneAndRays) {
   EXPECT_EQ(rows[1].m, 3.25);
 }
 
+TEST(FitCsv, EachSeedOfARayTypeIsItsOwnGroup) {
+  test::TempDir dir;
+  const std::string path = write(dir,
+                                 "scene,rays,ray_seed,sah,epo,m_mean\n"
+                                 "room,diffuse,1,10,2,30\nroom,diffuse,2,10,2,31\n"
+                                 "room,diffuse,1,11,3,32\nroom,primary,1,11,3,33\n");
+  const std::vector<FitGroup> groups = read_fit_groups_csv(path);
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups[0].ray_seed, "1");
+  EXPECT_EQ(groups[0].rows.size(), 2u);
+  EXPECT_EQ(groups[0].rows[1].m, 32);
+  EXPECT_EQ(groups[1].ray_seed, "2");
+  EXPECT_EQ(groups[2].rays, "primary");
+  EXPECT_EQ(read_fit_rows_csv(path, "room", "diffuse", FitTarget::counts, {}, "2")[0].m, 31);
+  EXPECT_EQ(read_fit_rows_csv(path, "room", "primary")[0].m, 33);
+  EXPECT_NE(error_of(path).find("has 2 ray sets of rays 'diffuse' (ray_seed 1, 2): name one"),
+            std::string::npos)
+      << error_of(path);
+}
+
 TEST(FitCsv, WeightsAndLineLabels) {
   test::TempDir dir;
   const std::string path = write(dir, "scene,rays,sah,epo,m_mean,weight\nroom,diffuse,1,2,3,4\n");

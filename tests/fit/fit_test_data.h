@@ -2,6 +2,8 @@
 // Synthetic tree populations with known alpha, k and c0, and the closed-form weighted linear
 // least squares the bounded fit must reduce to when its bounds are inactive.
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -44,7 +46,7 @@ inline std::vector<FitRow> population(const Truth& t, std::size_t n, std::uint64
     FitRow& r = rows[i];
     r.m = t.c0 + t.k * ((1 - t.alpha) * r.sah + t.alpha * r.epo) +
           t.noise * mean_m * (2 * rng.uniform() - 1);
-    r.label = "t" + std::to_string(i);
+    r.label = fmt::format("t{}", i);
   }
   return rows;
 }

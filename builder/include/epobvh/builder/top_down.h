@@ -48,9 +48,12 @@ class TopDown {
   // Nodes at least this large build their children as separate tasks (Embree's single-thread
   // threshold): large enough that a task outweighs its Subtree, small enough to balance 2 cores.
   static constexpr std::size_t kParallelSize = 1024;
-  // Beyond this depth the search is skipped and nodes split by the median, which bounds the stack
-  // depth on adversarial input (nested triangles of geometric sizes) at about 1024 + log2(n).
-  static constexpr int kMaxSearchDepth = 1024;
+  // Beyond this depth the search is skipped and nodes split by the median, which bounds the
+  // recursion at about 256 + log2(n) levels on any input (a cost that peels one reference at a
+  // time, as pure EPO does on large scenes, or nested triangles of geometric sizes). A level
+  // takes a few KB of stack with the EPO cost's states, so the bound keeps a build within a
+  // TBB worker's 4 MB; trees of real scenes stay far shallower (under 100 levels).
+  static constexpr int kMaxSearchDepth = 256;
 
   TopDown(C cost, S search, LeafLimits limits, Observer observer = {})
       : cost_(std::move(cost)),
@@ -83,7 +86,7 @@ class TopDown {
     const std::size_t n = info.size();
     if (n <= std::size_t(limits_.min_leaf)) return {leaf(info, out), std::move(record)};
     std::optional<typename S::Split> split;
-    if (info.depth < kMaxSearchDepth) split = search_.find(info, cost_, state);
+    if (info.depth < kMaxSearchDepth) split = find(info, state);
     if (n <= std::size_t(limits_.max_leaf) &&
         (!split || cost_.leaf_cost(info, state) <= double(split->cost)))
       return {leaf(info, out), std::move(record)};
@@ -96,6 +99,14 @@ class TopDown {
             ? parallel_children(info, children, std::move(left_state), std::move(right_state), out)
             : serial_children(info, children, std::move(left_state), std::move(right_state), out);
     return {inner, std::move(record)};
+  }
+
+  // Out of line: a search holds its bins on the stack (several KB), and inlined into node() it
+  // would hold them in every frame of the recursion, which overflowed a worker thread's stack on
+  // trees a thousand levels deep.
+  [[gnu::noinline]] std::optional<typename S::Split> find(const NodeInfo& info,
+                                                          const State& state) const {
+    return search_.find(info, cost_, state);
   }
 
   static Children median_partition(const NodeInfo& info) {

@@ -24,25 +24,29 @@ struct FitTargetColumn {
 };
 FitTargetColumn target_column(FitTarget target);
 
-// The rows of one (scene, ray type) pair: the population one fit is made from.
+// The rows of one ray set of one scene: the population one fit is made from. A set is its type
+// and, where the results have the column, its seed (several seeds of one type are several sets).
 struct FitGroup {
   std::string scene, rays;
+  std::string ray_seed;  // as written in the ray_seed column; empty without the column
   std::vector<FitRow> rows;
 };
 
-// Every row, grouped by (scene, rays) in the order the groups first appear. Throws InputError
-// naming the file, the line and the column of the first problem.
-// `terms` names columns read into FitRow::terms, in that order. FitRow::split_references is
-// refs > triangles where both columns are there.
+// Every row, grouped by (scene, rays, ray_seed) in the order the groups first appear. Throws
+// InputError naming the file, the line and the column of the first problem. `terms` names columns
+// read into FitRow::terms, in that order. FitRow::split_references is refs > triangles where both
+// columns are there.
 std::vector<FitGroup> read_fit_groups_csv(const std::string& path,
                                           FitTarget target = FitTarget::counts,
                                           const std::vector<std::string>& terms = {});
 
-// The rows whose `scene` and `rays` columns equal the given values, in file order. Throws
-// InputError naming the file, the line and the column of the first problem, and when no row
-// matches (listing the scenes and ray types present).
+// The rows whose `scene` and `rays` columns equal the given values (and `ray_seed`, unless it is
+// empty), in file order. Throws InputError naming the file, the line and the column of the first
+// problem, when no row matches (listing the scenes and ray types present), and when the rows
+// are of several ray seeds and none is given.
 std::vector<FitRow> read_fit_rows_csv(const std::string& path, const std::string& scene,
                                       const std::string& rays, FitTarget target = FitTarget::counts,
-                                      const std::vector<std::string>& terms = {});
+                                      const std::vector<std::string>& terms = {},
+                                      const std::string& ray_seed = {});
 
 }  // namespace epobvh

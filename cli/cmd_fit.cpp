@@ -169,9 +169,10 @@ void add_fit_command(CLI::App& app) {
     }
     if (fitted == 0)
       throw InputError(fmt::format(
-          "{}: no rows for scene '{}' and rays '{}' (scenes: {}; rays: {})", args->csv,
-          args->scene.empty() ? "*" : args->scene, args->rays.empty() ? "*" : args->rays,
-          fmt::join(scenes, ", "), fmt::join(ray_types, ", ")));
+          "{}: no rows for scene '{}', rays '{}' and ray seed '{}' (scenes: {}; rays: {})",
+          args->csv, args->scene.empty() ? "*" : args->scene, args->rays.empty() ? "*" : args->rays,
+          args->ray_seed.empty() ? "*" : args->ray_seed, fmt::join(scenes, ", "),
+          fmt::join(ray_types, ", ")));
     if (!args->json.empty()) write_json(args->json, fits);
     // The fits that worked are printed and written; the status still says that some did not.
     if (!failed.empty())

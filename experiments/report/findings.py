@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from report import fmt, interval, markdown_table, pm  # noqa: E402
+from report import first_seed, fmt, interval, markdown_table, pm  # noqa: E402
 
 # The alphas tinybvh's EPO code quotes for Aila et al.'s scenes (shared/REFERENCES.md).
 TINYBVH = {"default": 0.71, "conference": 0.41, "dragon": 0.61, "sanmiguel_partial": 0.72}
@@ -29,10 +29,6 @@ COUNT_TERMS = {"leaves_per_hit_ray", "leaves_per_miss_ray", "tris_per_hit_ray",
                "tris_per_miss_ray"}
 CLUSTERS = {"object-splits": lambda d: d["refs"] <= d["triangles"],
             "spatial-splits": lambda d: d["refs"] > d["triangles"]}
-
-
-def first_seeds(df):
-    return df[df["ray_seed"] == df.groupby(["scene", "rays"])["ray_seed"].transform("first")]
 
 
 def alpha_table(fits):
@@ -52,25 +48,18 @@ def alpha_table(fits):
     return header, rows
 
 
-def population_table(populations, results):
+def population_table(populations):
     """p against SAH alone on all trees and on the similar-SAH trees: R² (centred, as fit.md) and
     the leave-one-out mean relative error of m ≈ k p and of m ≈ k SAH."""
     header = ["scene", "rays", "population", "trees", "α", "R² p", "R² SAH", "LOO p",
               "LOO SAH", "p beats SAH"]
     rows = []
-    first = first_seeds(populations)
-    trees = first_seeds(results)
+    first = first_seed(populations)
     for _, p in first[first["population"].isin(["all", "similar-sah"])].iterrows():
-        d = trees[(trees["scene"] == p["scene"]) & (trees["rays"] == p["rays"])]
-        if p["population"] == "similar-sah":
-            d = d[d["sah"] <= 1.05 * d["sah"].min()]
-        m, sah = d["m_mean"].to_numpy(float), d["sah"].to_numpy(float)
-        k = (sah @ m) / (sah @ sah)
-        r2_sah = 1 - ((m - k * sah) ** 2).sum() / ((m - m.mean()) ** 2).sum()
         beats = str(p["p_beats_sah"]).lower() == "true"
         rows.append([p["scene"], p["rays"], p["population"], str(int(p["trees"])),
-                     pm(p["alpha"], p["alpha_se"]), fmt(p["r2"]), fmt(r2_sah), pct(p["loo_p"]),
-                     pct(p["loo_sah"]), "yes" if beats else "no"])
+                     pm(p["alpha"], p["alpha_se"]), fmt(p["r2"]), fmt(p["r2_sah"]),
+                     pct(p["loo_p"]), pct(p["loo_sah"]), "yes" if beats else "no"])
     return header, rows
 
 
@@ -103,7 +92,7 @@ def cluster_table(results):
     header = ["scene", "rays", "cluster", "trees", "r(m, SAH)", "r(m, p)", "p + epo_sampled",
               "p + m_oracle", "best count term", "r"]
     rows = []
-    for (scene, rays), g in first_seeds(results).groupby(["scene", "rays"], sort=False):
+    for (scene, rays), g in first_seed(results).groupby(["scene", "rays"], sort=False):
         for cluster, select in CLUSTERS.items():
             d = g[select(g)]
             if len(d) < 5:
@@ -131,7 +120,7 @@ def time_cost_table(results):
     header = ["scene", "rays", "t0 (ns)", "t_n (ns / node)", "t_i (ns / test)", "t_i / t_n",
               "R²"]
     rows = []
-    for (scene, rays), g in first_seeds(results).groupby(["scene", "rays"], sort=False):
+    for (scene, rays), g in first_seed(results).groupby(["scene", "rays"], sort=False):
         t = g["time_per_ray_1t_s"].to_numpy(float) * 1e9
         if not np.isfinite(t).all():
             continue
@@ -167,7 +156,7 @@ def timing_noise_table(results):
 def tinybvh_table(fits):
     header = ["scene", "α diffuse", "α primary", "α ao", "α time (diffuse)", "tinybvh"]
     rows = []
-    first = first_seeds(fits)
+    first = first_seed(fits)
     for scene, g in first.groupby("scene", sort=False):
         by = {row["rays"]: row for _, row in g.iterrows()}
         cell = lambda t, c="alpha": pm(by[t][c], by[t][c + "_se"]) if t in by else ""
@@ -201,7 +190,7 @@ def main():
     sections = [
         ("α fitted to counts and to time", alpha_table(fits)),
         ("p against SAH alone (leave-one-out mean relative error, first seed)",
-         population_table(populations, results)),
+         population_table(populations)),
         ("Within the clusters: r of m with SAH, p and p plus one extra term (first seed)",
          cluster_table(results)),
         ("Timing noise: the same tree on rays of another seed", timing_noise_table(results)),

@@ -227,7 +227,7 @@ def tree_table(results, scene):
 
 
 def population_table(populations):
-    header = ["scene", "rays", "seed", "population", "trees", "α", "R²", "r(m, SAH)",
+    header = ["scene", "rays", "seed", "population", "trees", "α", "R²", "R² SAH", "r(m, SAH)",
               "r(m, EPO)", "r(m, p)", "LOO p", "LOO SAH", "p beats SAH"]
     rows = []
     for _, p in populations.iterrows():
@@ -236,7 +236,7 @@ def population_table(populations):
         rows.append([p["scene"], p["rays"], str(p["ray_seed"]), p["population"],
                      str(int(p["trees"])),
                      pm(p.get("alpha"), p.get("alpha_se")), fmt(p.get("r2")),
-                     fmt(p.get("pearson_sah")), fmt(p.get("pearson_epo")), fmt(p.get("pearson_p")),
+                     fmt(p.get("r2_sah")), fmt(p.get("pearson_sah")), fmt(p.get("pearson_epo")), fmt(p.get("pearson_p")),
                      fmt(p.get("loo_p"), 4), fmt(p.get("loo_sah"), 4), verdict])
     return header, rows, ["l", "l", "r", "l"] + ["r"] * (len(header) - 4)
 

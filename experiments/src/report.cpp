@@ -27,8 +27,6 @@ namespace {
 // when too few resamples can be fitted, and the `prefix`note says so.
 void add_bootstrap(nlohmann::ordered_json& g, const std::vector<FitRow>& rows,
                    const std::string& prefix) {
-  g[prefix + "alpha_boot_lo"] = nullptr;
-  g[prefix + "alpha_boot_hi"] = nullptr;
   try {
     const BootstrapInterval b = bootstrap_alpha(rows);
     g[prefix + "alpha_boot_lo"] = finite_or_null(b.lo);
@@ -76,7 +74,6 @@ nlohmann::ordered_json fit_row(const FitGroup& counted, const FitGroup& timed) {
   const ModelFit& p = f.proportional;
   g["alpha"] = finite_or_null(p.alpha);
   g["alpha_se"] = finite_or_null(p.alpha_se);
-  g["alpha_boot_lo"] = g["alpha_boot_hi"] = nullptr;  // in the columns' order; set below
   g["k"] = finite_or_null(p.k);
   g["k_se"] = finite_or_null(p.k_se);
   g["alpha_at_bound"] = p.alpha_at_bound;
@@ -160,10 +157,10 @@ const std::vector<std::string>& candidate_terms() {
 }
 
 const std::vector<std::string>& population_columns() {
-  static const std::vector<std::string> c = {
-      "scene",     "rays",     "ray_seed", "population",  "trees",
-      "alpha",     "alpha_se", "r2",       "pearson_sah", "pearson_epo",
-      "pearson_p", "loo_p",    "loo_sah",  "p_beats_sah", "note"};
+  static const std::vector<std::string> c = {"scene",  "rays",        "ray_seed",    "population",
+                                             "trees",  "alpha",       "alpha_se",    "r2",
+                                             "r2_sah", "pearson_sah", "pearson_epo", "pearson_p",
+                                             "loo_p",  "loo_sah",     "p_beats_sah", "note"};
   return c;
 }
 
@@ -209,6 +206,7 @@ void add_population(const FitGroup& g, Population population, nlohmann::ordered_
     p["alpha"] = finite_or_null(c.p.alpha);
     p["alpha_se"] = finite_or_null(c.p.alpha_se);
     p["r2"] = finite_or_null(c.p.r2);
+    p["r2_sah"] = finite_or_null(c.sah.r2);
     p["pearson_sah"] = finite_or_null(c.sah_r.pearson);
     p["pearson_epo"] = finite_or_null(c.epo_r.pearson);
     p["pearson_p"] = finite_or_null(c.p.predictor.pearson);

@@ -7,23 +7,16 @@
 #include <vector>
 
 #include "epobvh/core/error.h"
+#include "epobvh/core/splitmix.h"
 
 namespace epobvh {
 
 namespace {
 
-// splitmix64: a fixed generator, so the draws are the same with every standard library.
-std::uint64_t next(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 // A uniform index below n (Lemire's multiply-shift; its bias, below n / 2^64, does not matter
 // here).
 std::size_t index_below(std::uint64_t& state, std::size_t n) {
-  return std::size_t((unsigned __int128)next(state) * n >> 64);
+  return std::size_t((unsigned __int128)splitmix_next(state) * n >> 64);
 }
 
 // The q-quantile of sorted values, linear between order statistics (type 7 of Hyndman & Fan).

@@ -11,6 +11,7 @@
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene.h"
+#include "epobvh/core/splitmix.h"
 
 namespace epobvh {
 
@@ -73,14 +74,9 @@ RaySetSpec parse_part(std::string_view spec, std::string_view part) {
 // distributions are not used because their output is implementation-defined.
 struct Rng {
   std::uint64_t s;
-  static std::uint64_t mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
   Rng(std::uint64_t seed, RayKind kind, std::uint64_t index)
-      : s(mix(mix(seed + 0x9E3779B97F4A7C15ull * (std::uint64_t(kind) + 1)) ^ index)) {}
-  std::uint64_t next() { return mix(s += 0x9E3779B97F4A7C15ull); }
+      : s(splitmix_mix(splitmix_mix(seed + kSplitMixGamma * (std::uint64_t(kind) + 1)) ^ index)) {}
+  std::uint64_t next() { return splitmix_next(s); }
   double uniform() { return double(next() >> 11) * 0x1p-53; }  // [0, 1)
 };
 

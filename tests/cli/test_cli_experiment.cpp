@@ -59,6 +59,14 @@ TEST(CliExperiment, ReRunKeepsEveryCellAndFitMatchesTheLibrary) {
   EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["alpha"].get<double>(), want.proportional.alpha);
   EXPECT_DOUBLE_EQ(j[0]["fit"]["proportional"]["k"].get<double>(), want.proportional.k);
   EXPECT_EQ(j[0]["fit"]["proportional"]["iterations"], want.proportional.iterations);
+  EXPECT_EQ(j[0]["ray_seed"], "2");  // the config's seed
+
+  // --ray-seed selects a set; a seed the file does not hold is an error naming it.
+  const CliResult seeded = run_cli(dir, {"fit", csv, "--rays", "diffuse", "--ray-seed", "2"});
+  EXPECT_EQ(seeded.status, 0) << describe(seeded);
+  const CliResult unseeded = run_cli(dir, {"fit", csv, "--rays", "diffuse", "--ray-seed", "7"});
+  EXPECT_EQ(unseeded.status, 2) << describe(unseeded);
+  EXPECT_NE(unseeded.err.find("ray seed '7'"), std::string::npos) << describe(unseeded);
 
   // The same trees fitted to the timing kernel's time per ray, which the run recorded by default.
   const std::string time_json = dir.file("fit_time.json");

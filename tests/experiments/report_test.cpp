@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,19 @@ TEST(ExperimentReport, FitsEachGroupAndWritesTablesAndPlots) {
     const PredictorComparison c = compare_with_sah(selected);
     EXPECT_EQ(p["alpha"].get<double>(), c.p.alpha);
     EXPECT_EQ(p["loo_sah"].get<double>(), c.sah.loo_mean_relative_error);
+    // SAH alone, m = k SAH, in closed form: k = sum(SAH m) / sum(SAH^2), R² about the mean.
+    double sm = 0, ss = 0, mean = 0;
+    for (const FitRow& r : selected) {
+      sm += r.sah * r.m;
+      ss += r.sah * r.sah;
+      mean += r.m / double(selected.size());
+    }
+    double ssr = 0, sst = 0;
+    for (const FitRow& r : selected) {
+      ssr += std::pow(r.m - sm / ss * r.sah, 2);
+      sst += std::pow(r.m - mean, 2);
+    }
+    EXPECT_NEAR(p["r2_sah"].get<double>(), 1 - ssr / sst, 1e-9) << p.dump();
     EXPECT_EQ(p["p_beats_sah"].get<bool>(), c.p_beats_sah);
   }
   EXPECT_GE(fitted, 4u) << "every ray type's all and object-splits populations fit";

@@ -7,22 +7,20 @@
 #include <cstdint>
 #include <vector>
 
+#include "epobvh/core/splitmix.h"
 #include "epobvh/core/triangle.h"
 
 namespace epobvh::builtin {
 
-// splitmix64 (Steele, Lea and Flood 2014): one 64-bit state, passes BigCrush, and every draw is a
+// splitmix64 (core/splitmix.h): one 64-bit state, passes BigCrush, and every draw is a
 // few integer operations. `stream` separates independent sequences of one seed, so that e.g. one
 // room bay's furniture does not depend on how many triangles the previous bays were allowed.
 class Rng {
  public:
   Rng(std::uint64_t seed, std::uint64_t stream)
-      : s_(mix(seed + mix(stream + 0x632be59bd9b4e019))) {}
+      : s_(splitmix_mix(seed + splitmix_mix(stream + 0x632be59bd9b4e019))) {}
 
-  std::uint64_t next() {
-    s_ += 0x9e3779b97f4a7c15ull;
-    return mix(s_);
-  }
+  std::uint64_t next() { return splitmix_next(s_); }
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
   bool chance(double p) { return uniform() < p; }
@@ -37,11 +35,6 @@ class Rng {
   Vec3d unit_vector() { return normalize(in_ball()); }
 
  private:
-  static std::uint64_t mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
   std::uint64_t s_;
 };
 

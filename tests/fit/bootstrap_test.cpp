@@ -24,19 +24,26 @@ TEST(Bootstrap, NoiseFreeTreesGiveTheTrueAlphaInEveryResample) {
 }
 
 // Each population is drawn anew with its own noise; the 90% interval must contain the true alpha
-// in about 90% of them (binomial: 40 populations, at least 30 is p < 0.01 to fail by chance).
+// in about 90% of them (binomial: 40 populations, at least 30 is p < 0.01 to fail by chance),
+// without being wider than it needs to: on these well-behaved populations about as wide as the
+// normal interval of the fit's standard error, 2 x 1.645 s.e. (checked within a factor of 1.5).
 TEST(Bootstrap, CoversTheTrueAlphaAboutAsOftenAsItsLevel) {
   int covered = 0;
   const int populations = 40;
+  double width = 0, normal_width = 0;
   for (int i = 0; i < populations; ++i) {
     const auto rows = population(Truth{.alpha = 0.6, .k = 0.05, .noise = 0.02}, 30, 100 + i);
     const BootstrapInterval b =
         bootstrap_alpha(rows, {.resamples = 300, .level = 0.9, .seed = std::uint64_t(i)});
     ASSERT_LT(b.lo, b.hi);
     covered += b.lo <= 0.6 && 0.6 <= b.hi;
+    width += b.hi - b.lo;
+    normal_width += 2 * 1.645 * fit_model(rows, false, {.leave_one_out = false}).alpha_se;
   }
   EXPECT_GE(covered, 30);
   EXPECT_LE(covered, populations);
+  EXPECT_GT(width, normal_width / 1.5);
+  EXPECT_LT(width, normal_width * 1.5);
 }
 
 TEST(Bootstrap, TheSameSeedGivesTheSameIntervalAndANarrowerLevelSitsInside) {

@@ -26,6 +26,8 @@ struct EpoObserver {
   Record record(const NodeInfo&, const EpoState& s) const {
     return {s.foreign_area, s.estimate, s.foreign.size()};
   }
+  // A node handed to the SAH term alone (EpoCost::hands_off) has neither.
+  Record record(const NodeInfo&, const NoState&) const { return {}; }
 };
 using Records = std::vector<EpoObserver::Record>;
 

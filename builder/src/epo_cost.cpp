@@ -126,27 +126,32 @@ EpoItem EpoCost::measure(const Context& ctx, const Reference& r) const {
   // where it lies in one slab; a piece (after a spatial split or a pre-split) is the triangle
   // clipped to the reference's box.
   const Triangle& t = (*triangles)[r.tri];
-  const bool whole = unique_refs || r.bounds.contains(t.bounds());
+  const bool own_box = unique_refs || r.bounds == t.bounds();
+  const bool whole = own_box || r.bounds.contains(t.bounds());
   Polygon piece;
   if (!whole) piece = clip(t, Boxd(r.bounds));
   std::optional<PolygonFan> fan;
   item.area = whole ? (*areas)[r.tri] : piece.area();
   if (!(item.area > 0)) return item;
   for (int k = 0; k < 3; ++k) {
-    item.s0[k] = ctx.grid[k].slab(r.bounds.lo[k]);
-    item.n[k] = ctx.grid[k].slab(r.bounds.hi[k]) - item.s0[k] + 1;
-    if (item.n[k] == 1) {
-      item.v[k][0] = item.area;
-      continue;
+    const int s0 = item.s0[k] = ctx.grid[k].slab(r.bounds.lo[k]);
+    const int last = ctx.grid[k].slab(r.bounds.hi[k]) - s0;
+    item.n[k] = last + 1;
+    double* v = item.v[k];
+    if (last == 0) {
+      v[0] = item.area;
+    } else if (own_box) {
+      // The triangle spans the reference's slabs, each of them once.
+      triangle_slabs(t.v0[k], t.v1[k], t.v2[k], item.area, ctx.grid[k],
+                     [&](int s, double a) { v[std::clamp(s - s0, 0, last)] = a; });
+    } else {
+      for (int i = 0; i <= last; ++i) v[i] = 0.0;
+      auto add = [&](int s, double a) { v[std::clamp(s - s0, 0, last)] += a; };
+      if (whole)
+        triangle_slabs(t.v0[k], t.v1[k], t.v2[k], item.area, ctx.grid[k], add);
+      else
+        polygon_slabs(fan ? *fan : fan.emplace(piece), k, ctx.grid[k], add);
     }
-    std::fill_n(item.v[k], item.n[k], 0.0);
-    auto add = [&](int s, double a) {
-      item.v[k][std::clamp(s - item.s0[k], 0, item.n[k] - 1)] += a;
-    };
-    if (whole)
-      triangle_slabs(t.v0[k], t.v1[k], t.v2[k], item.area, ctx.grid[k], add);
-    else
-      polygon_slabs(fan ? *fan : fan.emplace(piece), k, ctx.grid[k], add);
   }
   return item;
 }

@@ -222,7 +222,7 @@ std::vector<BuildOption> rows() {
       when(epo_cost,
            integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
                    "nodes of fewer references are split by the SAH alone, without EPO estimate; "
-                   "auto: 32 with object splits, 1 (all nodes) with spatial splits")),
+                   "auto: 32 with object splits, 16 with spatial splits")),
       integer("lookahead_depth", &O::lookahead_depth, {1, 8}, lookahead,
               "levels of the temporary subtrees a candidate split is scored on (1: the greedy "
               "split)"),

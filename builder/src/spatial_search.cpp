@@ -58,7 +58,7 @@ void slab_bounds(const Polygon& p, const SpatialBins& grid, int axis, int b0, in
     on_plane = b > b0 && x == double(grid.plane(b));
     return b;
   };
-  int s[std::tuple_size_v<decltype(Polygon::v)>];
+  int s[Polygon::kMaxCorners];
   for (int i = 0; i < p.n; ++i) {
     bool on = false;
     s[i] = slab(p.v[i][axis], on);

@@ -12,11 +12,15 @@
 
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/epo_builder.h"
+#include "epobvh/builder/epo_cost.h"
 #include "epobvh/builder/epo_presplit.h"
 #include "epobvh/builder/epo_slabs.h"
+#include "epobvh/builder/spatial_search.h"
+#include "epobvh/builder/top_down.h"
 #include "epobvh/core/builtin_scenes.h"
 #include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
+#include "epobvh/core/scene.h"
 #include "epobvh/core/validate.h"
 #include "epobvh/metrics/epo.h"
 #include "test_support.h"
@@ -251,6 +255,56 @@ TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
     // The estimate is an estimate, but of the right size.
     EXPECT_GT(stats.estimated_epo, 0.2 * exact.epo) << kind;
     EXPECT_LT(stats.estimated_epo, 5.0 * exact.epo) << kind;
+  }
+}
+
+// An object search that cannot rebind to another cost, so the recursion cannot hand off.
+template <SplitCost C>
+struct NoHandoffSearch : BinnedSearch<C> {
+  template <SplitCost F>
+  void rebind() const = delete;
+};
+
+template <typename Object>
+Bvh epo_top_down(const std::vector<Triangle>& t, const std::vector<double>& areas, bool spatial,
+                 std::size_t min_refs) {
+  const std::vector<Reference> refs = make_references(t);
+  const double root_area = double(bounds_of(refs).area()), a_p = total_area(t);
+  EpoCost cost;
+  cost.sah = SahCost{CostConstants{}};
+  cost.alpha = 0.5;
+  cost.scale = root_area / a_p;
+  cost.depth_weight = !spatial;
+  cost.min_refs = min_refs;
+  cost.unique_refs = !spatial;
+  cost.triangles = &t;
+  cost.areas = &areas;
+  const LeafLimits leaves{1, 4};
+  if (!spatial)
+    return TopDown<EpoCost, Object>(cost, Object{{32}}, leaves)
+        .build(refs, std::uint32_t(t.size()));
+  const double price = 1.0 * root_area / double(t.size());
+  using Spatial = SpatialSearch<EpoCost, Object>;
+  const Spatial search{Object{{32}}, {1e-5, price, true}, root_area, &t, nullptr};
+  return TopDown<EpoCost, Spatial>(cost, search, leaves).build(refs, std::uint32_t(t.size()));
+}
+
+// The handoff of small nodes to the SAH term alone changes no bit of any tree.
+TEST(EpoBuilder, TheHandoffToTheSahTermChangesNoTree) {
+  static_assert(HandsOff<EpoCost, BinnedSearch<EpoCost>>);
+  static_assert(!HandsOff<EpoCost, NoHandoffSearch<EpoCost>>);
+  static_assert(!HandsOff<EpoCost, SpatialSearch<EpoCost, NoHandoffSearch<EpoCost>>>);
+  for (const char* kind : {"room", "soup", "tilted"}) {
+    const auto t = scene(kind);
+    std::vector<double> areas;
+    for (const Triangle& x : t) areas.push_back(x.area());
+    for (const bool spatial : {false, true})
+      for (const std::size_t min_refs : {std::size_t(8), std::size_t(32)}) {
+        const Bvh with = epo_top_down<BinnedSearch<EpoCost>>(t, areas, spatial, min_refs);
+        const Bvh without = epo_top_down<NoHandoffSearch<EpoCost>>(t, areas, spatial, min_refs);
+        EXPECT_TRUE(with == without) << kind << (spatial ? " spatial" : "") << " " << min_refs;
+        EXPECT_GT(with.nodes.size(), 2 * t.size() / min_refs) << kind;  // nodes were handed off
+      }
   }
 }
 

@@ -131,6 +131,12 @@ struct BinnedSearch {
 
   int bins_for(std::size_t n) const { return epobvh::bins_for(bins, n); }
 
+  // The same search under another cost (a handoff, top_down.h).
+  template <SplitCost F>
+  BinnedSearch<F> rebind() const {
+    return {bins};
+  }
+
   std::optional<Split> find(const NodeInfo& node, const C& cost,
                             const typename C::State& state) const {
     return find(node, cost, state, cost.context(node, state, bins_for(node.size())));

@@ -108,6 +108,17 @@ struct EpoCost {
   const std::vector<Triangle>* triangles = nullptr;
   const std::vector<double>* areas = nullptr;  // of the triangles
 
+  // Below min_refs the cost is the SAH term alone, to the bit: the recursion hands such nodes to
+  // that cheaper cost (top_down.h).
+  using Handoff = ScaledSahCost;
+  bool hands_off(const NodeInfo& node) const { return node.size() < min_refs; }
+  Handoff handoff() const {
+    Handoff h;
+    h.sah = sah;
+    h.share = 1 - alpha;
+    return h;
+  }
+
   State root_state(const NodeInfo&) const { return {}; }
   Context context(const NodeInfo& node, const State& s, int bins) const;
   Bin empty_bin(const Context&, int axis) const {

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <array>
 #include <span>
-#include <tuple>
 
 #include "epobvh/core/clip.h"
 
@@ -63,7 +62,7 @@ void triangle_slabs(double xa, double xb, double xc, double area, const SlabGrid
 // with their areas, computed once for the three axes.
 struct PolygonFan {
   const Polygon& p;
-  std::array<double, std::tuple_size_v<decltype(Polygon::v)> - 2> area{};
+  std::array<double, Polygon::kMaxCorners - 2> area{};
 
   explicit PolygonFan(const Polygon& poly) : p(poly) {
     for (int i = 1; i + 1 < p.n; ++i)

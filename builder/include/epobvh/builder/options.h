@@ -63,8 +63,10 @@ inline bool uses_depth_weight(const BuildOptions& o) {
   return o.epo_depth_weight.value_or(!o.spatial_splits);
 }
 
+// The smallest node the `epo` cost scores EPO on: the option, or its default for the splitting
+// chosen (docs/builder.md, "Small nodes split by the SAH alone").
 inline int resolved_epo_min_refs(const BuildOptions& o) {
-  return o.epo_min_refs > 0 ? o.epo_min_refs : o.spatial_splits ? 1 : 32;
+  return o.epo_min_refs > 0 ? o.epo_min_refs : o.spatial_splits ? 16 : 32;
 }
 
 }  // namespace epobvh

@@ -45,6 +45,23 @@ struct SahCost : StatelessCost {
 };
 static_assert(BoxCountCost<SahCost>);
 
+// The SAH times a constant share: what a blended cost such as EpoCost scores, to the bit, on the
+// nodes where its other terms are off, and hands those nodes to (top_down.h, "handoff"), sparing
+// them its heavier bins.
+struct ScaledSahCost : StatelessCost {
+  SahCost sah;
+  double share = 1;
+
+  double leaf_cost(const NodeInfo& node, const State& = {}) const {
+    return share * sah.leaf_cost(node);
+  }
+  double split_cost(const NodeInfo& node, const State&, const Context&, const SahBin& l,
+                    const SahBin& r) const {
+    return share * sah.split_cost(node, l, r);
+  }
+};
+static_assert(BoxCountCost<ScaledSahCost>);
+
 // The SAH term of a cost and its weight there: what the look-ahead builds its temporary subtrees
 // by and corrects (lookahead_search.h).
 inline const SahCost& sah_part(const SahCost& c) { return c; }

@@ -90,6 +90,14 @@ struct SpatialSearch {
     double gain_per_ref = 0;
   };
 
+  // The same layer, with the same options and log, over the object search under another cost.
+  template <SplitCost F>
+  requires requires(const Object& o) { o.template rebind<F>(); }
+  auto rebind() const {
+    auto o = object.template rebind<F>();
+    return SpatialSearch<F, decltype(o)>{o, options, root_area, triangles, log};
+  }
+
   std::optional<Split> find(const NodeInfo& node, const C& cost,
                             const typename C::State& state) const {
     BinVector<Split> best = candidates(node, cost, state, 1);

@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "epobvh/builder/median_split.h"
@@ -31,14 +33,49 @@ struct LeafLimits {
   int max_leaf = 4;
 };
 
-// An observer that notes nothing.
+// An observer that notes nothing (of a node under any cost, handoffs included).
 template <typename State>
 struct NoObserver {
   struct Record {};
-  Record record(const NodeInfo&, const State&) const { return {}; }
+  template <typename AnyState>
+  Record record(const NodeInfo&, const AnyState&) const {
+    return {};
+  }
+};
+
+// A handoff: a cost that scores some nodes exactly as a cheaper cost does names that cost as its
+// Handoff and says which nodes go (a node's subtree never comes back); the search rebinds to it.
+// The subtrees of those nodes are built by the recursion under the cheaper cost with the same
+// observer (which then sees that cost's states), and the tree is the same bits as without it.
+template <typename C, typename S>
+concept HandsOff = requires(const C& c, const S& s, const NodeInfo& n) {
+  { c.hands_off(n) } -> std::convertible_to<bool>;
+  { c.handoff() } -> std::same_as<typename C::Handoff>;
+  s.template rebind<typename C::Handoff>();
 };
 
 template <SplitCost C, typename S, typename Observer = NoObserver<typename C::State>>
+requires SplitSearch<S, C>
+class TopDown;
+
+namespace detail {
+
+struct NoHandoff {};
+
+template <typename C, typename S, typename Observer>
+struct HandoffRecursion {
+  using type = NoHandoff;
+};
+template <typename C, typename S, typename Observer>
+requires HandsOff<C, S>
+struct HandoffRecursion<C, S, Observer> {
+  using H = typename C::Handoff;
+  using type = TopDown<H, decltype(std::declval<const S&>().template rebind<H>()), Observer>;
+};
+
+}  // namespace detail
+
+template <SplitCost C, typename S, typename Observer>
 requires SplitSearch<S, C>
 class TopDown {
  public:
@@ -59,7 +96,8 @@ class TopDown {
       : cost_(std::move(cost)),
         search_(std::move(search)),
         limits_(limits),
-        observer_(std::move(observer)) {}
+        observer_(std::move(observer)),
+        handoff_(make_handoff()) {}
 
   Bvh build(std::vector<Reference> refs, std::uint32_t triangle_count,
             std::vector<Record>* records = nullptr) const {
@@ -74,6 +112,11 @@ class TopDown {
     return flatten(top, triangle_count, records ? *records : local);
   }
 
+  // The subtree of `info`, appended to `out`, its root returned: the entry of a handoff.
+  BvhNode subtree(const NodeInfo& info, Subtree<Record>& out) const {
+    return node(info, State{}, out).node;
+  }
+
  private:
   using Sub = Subtree<Record>;
   struct Made {
@@ -81,8 +124,20 @@ class TopDown {
     Record record;
   };
 
+  using Handoff = typename detail::HandoffRecursion<C, S, Observer>::type;
+
+  Handoff make_handoff() const {
+    if constexpr (HandsOff<C, S>)
+      return Handoff(cost_.handoff(), search_.template rebind<typename C::Handoff>(), limits_,
+                     observer_);
+    else
+      return {};
+  }
+
   Made node(const NodeInfo& info, State state, Sub& out) const {
     Record record = observer_.record(info, state);
+    if constexpr (HandsOff<C, S>)
+      if (cost_.hands_off(info)) return {handoff_.subtree(info, out), std::move(record)};
     const std::size_t n = info.size();
     if (n <= std::size_t(limits_.min_leaf)) return {leaf(info, out), std::move(record)};
     std::optional<typename S::Split> split;
@@ -155,6 +210,7 @@ class TopDown {
   S search_;
   LeafLimits limits_;
   Observer observer_;
+  Handoff handoff_;
 };
 
 }  // namespace epobvh

@@ -4,7 +4,7 @@
 // runs in double precision: clipping float data in float loses the 1e-6 relative accuracy that the
 // EPO tests demand on sliver triangles.
 
-#include <array>
+#include <cstddef>
 
 #include "epobvh/core/triangle.h"
 
@@ -12,7 +12,18 @@ namespace epobvh {
 
 // A convex polygon; a triangle clipped by six planes has at most 9 corners.
 struct Polygon {
-  std::array<Vec3d, 9> v;
+  static constexpr int kMaxCorners = 9;
+  // The corners beyond n are never read, so they are left uninitialised: clipping makes and
+  // copies polygons in the builders' inner loops, where zeroing 9 corners each time showed.
+  struct Corners {
+    Corners() {}  // NOLINT: leaves `c` uninitialised on purpose
+    Vec3d& operator[](int i) { return c[i]; }
+    const Vec3d& operator[](int i) const { return c[i]; }
+    static constexpr std::size_t size() { return kMaxCorners; }
+    union {
+      Vec3d c[kMaxCorners];
+    };
+  } v;
   int n = 0;
 
   Boxd bounds() const;

@@ -231,17 +231,23 @@ bool add_contained(const Triangle* triangles, const Candidate& c, int h, const S
                    ForeignPart& out) {
   auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
   int s0[3], single = 0;
+  bool one[3];
   for (int k = 0; k < 3 && h > 0; ++k) {
     s0[k] = grid[k].slab(c.piece.lo[k]);
-    single += s0[k] == grid[k].slab(c.piece.hi[k]);
+    one[k] = s0[k] == grid[k].slab(c.piece.hi[k]);
+    single += one[k];
   }
   if (h > 0 && single < 3 && !c.whole) return false;
   out.list.push_back({c.tri, c.whole, c.area, c.piece});
   if (h == 0) return true;
-  if (single == 3) {
-    for (int k = 0; k < 3; ++k) add(k, s0[k], c.area);
-  } else {
-    triangle_slabs3(triangles[c.tri], c.area, grid, add);
+  const Triangle& t = triangles[c.tri];
+  for (int k = 0; k < 3; ++k) {
+    if (one[k]) {
+      add(k, s0[k], c.area);
+      continue;
+    }
+    triangle_slabs(t.v0[k], t.v1[k], t.v2[k], c.area, grid[k],
+                   [&](int s, double a) { add(k, s, a); });
   }
   return true;
 }
@@ -282,6 +288,7 @@ EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector
   if (h > 0) grids(child.bounds, h, grid);
   auto scan = [&](std::size_t b, std::size_t e) {
     ForeignPart out;
+    out.list.reserve(e - b);
     for (std::size_t i = b; i < e; ++i) {
       const Candidate& c = cand[i];
       const bool inside = !c.piece.empty() && c.area > 0 && child.bounds.contains(c.piece);
@@ -290,17 +297,28 @@ EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector
     }
     return out;
   };
-  ForeignPart all = parallel_reduce(
-      cand.size(), 4096, ForeignPart{}, scan, [](ForeignPart& acc, ForeignPart&& p) {
-        if (acc.list.empty()) {
-          acc.list = std::move(p.list);
-        } else {
-          acc.list.insert(acc.list.end(), p.list.begin(), p.list.end());
-        }
-        for (std::size_t i = 0; i < acc.slabs.v.size(); ++i) acc.slabs.v[i] += p.slabs.v[i];
-      });
-  s.foreign = std::move(all.list);
-  s.foreign_slabs = all.slabs;
+  // Chunks scanned in parallel, then joined in chunk order into a list allocated once: growing
+  // one list chunk by chunk reallocated it, and faulting in the fresh pages of each copy cost
+  // more than the copies.
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t chunks = (cand.size() + kChunk - 1) / kChunk;
+  std::vector<ForeignPart> parts(chunks);
+  if (chunks == 1)
+    parts[0] = scan(0, cand.size());
+  else
+    parallel_chunks(cand.size(), kChunk,
+                    [&](std::size_t b, std::size_t e) { parts[b / kChunk] = scan(b, e); });
+  std::size_t total = 0;
+  for (const ForeignPart& p : parts) total += p.list.size();
+  if (chunks == 1) {
+    s.foreign = std::move(parts[0].list);
+  } else {
+    s.foreign.reserve(total);
+    for (const ForeignPart& p : parts)
+      s.foreign.insert(s.foreign.end(), p.list.begin(), p.list.end());
+  }
+  for (const ForeignPart& p : parts)
+    for (std::size_t i = 0; i < s.foreign_slabs.v.size(); ++i) s.foreign_slabs.v[i] += p.slabs.v[i];
   for (const ForeignTriangle& f : s.foreign) s.foreign_area += f.area;
   s.foreign_slabs.area = s.foreign_area;
   return s;

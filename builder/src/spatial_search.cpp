@@ -50,8 +50,9 @@ Boxf piece_bounds(const Boxd& piece, const Boxf& box) {
 void slab_bounds(const Polygon& p, const SpatialBins& grid, int axis, int b0, int b1, Boxd* piece) {
   // The slab of x among b0 .. b1: the division's guess, corrected by comparing with the planes
   // themselves (the division can round across one); and whether x lies on the slab's low plane.
+  const double inv_width = 1.0 / double(grid.width);  // the guess only: the planes decide
   auto slab = [&](double x, bool& on_plane) {
-    const double u = (x - double(grid.lo)) / double(grid.width);
+    const double u = (x - double(grid.lo)) * inv_width;
     int b = int(std::clamp(u, double(b0), double(b1)));
     while (b > b0 && x < double(grid.plane(b))) --b;
     while (b < b1 && x >= double(grid.plane(b + 1))) ++b;

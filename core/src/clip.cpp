@@ -1,9 +1,6 @@
 #include "epobvh/core/clip.h"
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <utility>
 
 namespace epobvh {
@@ -116,35 +113,6 @@ void split(const Polygon& p, int axis, double pos, Polygon& left, Polygon& right
       push(right, x);
     }
   }
-}
-
-namespace {
-
-// std::nextafter(f, +-INFINITY) for a finite f, inline: the spatial binning rounds every piece's
-// bounds, and the library call cost a tenth of it. Stepping the bits moves away from zero for
-// the sign's direction and toward it against; from a zero both ways start at the smallest
-// subnormal.
-float next_float(float f, bool up) {
-  if (f == 0.0f)
-    return up ? std::numeric_limits<float>::denorm_min()
-              : -std::numeric_limits<float>::denorm_min();
-  const auto u = std::bit_cast<std::uint32_t>(f);
-  return std::bit_cast<float>((f > 0.0f) == up ? u + 1 : u - 1);
-}
-
-}  // namespace
-
-Boxf round_outward(const Boxd& b) {
-  if (b.empty()) return {};
-  Boxf r;
-  for (int a = 0; a < 3; ++a) {
-    float lo = float(b.lo[a]), hi = float(b.hi[a]);
-    if (double(lo) > b.lo[a]) lo = next_float(lo, false);
-    if (double(hi) < b.hi[a]) hi = next_float(hi, true);
-    r.lo[a] = lo;
-    r.hi[a] = hi;
-  }
-  return r;
 }
 
 BoxSplit split_reference(const Triangle& t, const Boxf& b, int axis, float pos) {

@@ -4,7 +4,10 @@
 // runs in double precision: clipping float data in float loses the 1e-6 relative accuracy that the
 // EPO tests demand on sliver triangles.
 
+#include <bit>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 
 #include "epobvh/core/triangle.h"
 
@@ -45,8 +48,36 @@ inline Polygon clip(const Triangle& t, const Boxd& b) { return clip(to_polygon(t
 // Area of triangle t inside box b: Area(t ∩ B) of the EPO definition.
 inline double clipped_area(const Triangle& t, const Boxd& b) { return clip(t, b).area(); }
 
-// The smallest float box that contains a double box.
-Boxf round_outward(const Boxd& b);
+namespace detail {
+
+// std::nextafter(f, +-INFINITY) for a finite f, inline: the spatial binning rounds every piece's
+// bounds, and the library call cost a tenth of it. Stepping the bits moves away from zero for
+// the sign's direction and toward it against; from a zero both ways start at the smallest
+// subnormal.
+inline float next_float(float f, bool up) {
+  if (f == 0.0f)
+    return up ? std::numeric_limits<float>::denorm_min()
+              : -std::numeric_limits<float>::denorm_min();
+  const auto u = std::bit_cast<std::uint32_t>(f);
+  return std::bit_cast<float>((f > 0.0f) == up ? u + 1 : u - 1);
+}
+
+}  // namespace detail
+
+// The smallest float box that contains a double box. Inline: the spatial binning calls it for
+// every piece of every chopped reference.
+inline Boxf round_outward(const Boxd& b) {
+  if (b.empty()) return {};
+  Boxf r;
+  for (int a = 0; a < 3; ++a) {
+    float lo = float(b.lo[a]), hi = float(b.hi[a]);
+    if (double(lo) > b.lo[a]) lo = detail::next_float(lo, false);
+    if (double(hi) < b.hi[a]) hi = detail::next_float(hi, true);
+    r.lo[a] = lo;
+    r.hi[a] = hi;
+  }
+  return r;
+}
 
 // The two pieces of `p` on either side of the plane x[axis] = pos.
 struct PolygonSplit {

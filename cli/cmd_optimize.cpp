@@ -51,6 +51,7 @@ std::string optimized_description(const Tree& tree, const BuildOptions& o) {
   d.opt_alpha = o.opt_alpha;
   d.opt_iterations = o.opt_iterations;
   d.opt_candidates = o.opt_candidates;
+  d.opt_schedule = o.opt_schedule;
   const std::string base(split_builder_name(tree.builder).base);
   return describe(base + std::string(kOptSuffix), d);
 }
@@ -126,6 +127,20 @@ void add_optimize_command(CLI::App& app) {
       [a = args.get()](const OptionValue& v) { a->build.opt_candidates = int(to_number(v)); },
       "positions per move whose exact p is compared")
       ->default_str(fmt::format("{}", BuildOptions{}.opt_candidates));
+  // The table's opt_schedule row under the command's own name, as --iterations and --candidates.
+  static const BuildOption schedule = [] {
+    BuildOption r = *find_build_option("opt_schedule");
+    r.key = "schedule";
+    return r;
+  }();
+  add_checked_option(
+      *cmd, schedule,
+      [a = args.get()](const OptionValue& v) {
+        find_build_option("opt_schedule")->set(a->build, v);
+      },
+      "how the moves are made: sequential, or batched (each round's best moves searched in "
+      "parallel, the non-conflicting ones made together)")
+      ->default_str(find_build_option("opt_schedule")->text(BuildOptions{}));
   add_checked_option(
       *cmd, time_limit, [a = args.get()](const OptionValue& v) { a->time_limit = to_number(v); },
       "stop after this many seconds (the tree then depends on the machine's speed)");
@@ -161,10 +176,12 @@ void add_optimize_command(CLI::App& app) {
                                          ? std::string()
                                          : fmt::format(", measured {:.4f} ({})", round.measured,
                                                        round.accepted ? "kept" : "undone");
-        fmt::print(stderr,
-                   "epobvh: round {}/{}: {} moves, SAH {:.4f}, EPO {:.4f}, p {:.4f}{}, {:.1f} s\n",
-                   round.round, o.iterations, round.moves, round.objective.sah, round.objective.epo,
-                   round.objective.p, measured, round.seconds);
+        fmt::print(
+            stderr,
+            "epobvh: round {}/{}: {} moves{}, SAH {:.4f}, EPO {:.4f}, p {:.4f}{}, {:.1f} s\n",
+            round.round, o.iterations, round.moves,
+            round.fell_back ? " (the batch undone, made sequentially)" : "", round.objective.sah,
+            round.objective.epo, round.objective.p, measured, round.seconds);
       });
     }
     write_bvh(args->out,
@@ -183,7 +200,9 @@ void add_optimize_command(CLI::App& app) {
                         {"seconds", round.seconds},
                         {"objective", to_json(round.objective)},
                         {"measured", round.measured},
-                        {"accepted", round.accepted}});
+                        {"accepted", round.accepted},
+                        {"proposed", round.proposed},
+                        {"fell_back", round.fell_back}});
     write_json(args->log, {{"alpha", o.alpha},
                            {"input", to_json(r.input)},
                            {"output", to_json(r.output)},

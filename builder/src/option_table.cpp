@@ -245,6 +245,13 @@ std::vector<BuildOption> rows() {
               "first"),
       when(scoring_epo, integer("opt_candidates", &O::opt_candidates, {1, 1024}, optimized,
                                 "positions of least SAH per move whose exact p is compared")),
+      choice("opt_schedule", &O::opt_schedule,
+             std::vector<std::pair<std::string_view, OptSchedule>>{
+                 {"sequential", OptSchedule::sequential}, {"batched", OptSchedule::batched}},
+             optimized,
+             "sequential: moves one after another; batched: each round's best moves searched in "
+             "parallel on the same tree, the non-conflicting ones made together (Meister and "
+             "Bittner 2018)"),
       width_row(integer("width", &O::width, {2, 8}, all,
                         "2: the binary tree; 4 or 8: it collapsed into a BVH4 or BVH8 by the "
                         "SAH-optimal programme of Ylitie et al. 2017")),

@@ -1,5 +1,7 @@
 #include "epobvh/builder/reinsertion.h"
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -7,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <queue>
+#include <span>
 
 #include "epobvh/builder/surface_index.h"
 #include "epobvh/core/clip.h"
@@ -104,6 +107,50 @@ struct Position {
   double in_box = 0;  // Area(S ∩ B_N)
 };
 
+// The working memory of one search at a time: X's removal as an overlay on the shared tree (G's
+// child P read as S, the boxes and sums of G..root refit without X), so that the tree is never
+// changed to score a move and many moves can be scored at once, one Scratch per thread. A mark
+// counts when it carries the current stamp: nothing is cleared between moves.
+struct Scratch {
+  explicit Scratch(std::size_t n)
+      : path_stamp(n, 0), path_slot(n), above_target(n, 0), memo_stamp(n, 0), memo(n) {}
+
+  struct Refit {
+    std::uint32_t node;
+    Boxf box;
+    double own;
+  };
+  std::uint32_t x = kNone, p = kNone, s = kNone, g = kNone;
+  std::vector<Refit> path;  // G..root without X
+  std::uint32_t move = 0, candidate = 0;
+  std::vector<std::uint32_t> path_stamp, path_slot, above_target, memo_stamp;
+  std::vector<double> memo;  // Area(S ∩ B) of the node's box-to-be in this move
+
+  void next_move() {
+    if (++move != 0) return;
+    std::ranges::fill(path_stamp, 0);
+    std::ranges::fill(memo_stamp, 0);
+    move = 1;
+  }
+  void next_candidate() {
+    if (++candidate != 0) return;
+    std::ranges::fill(above_target, 0);
+    candidate = 1;
+  }
+};
+
+// One Scratch per thread, made on first use.
+using Workspace = tbb::enumerable_thread_specific<Scratch>;
+
+// The best move found for X: beside `target`, changing p by `gain` (< 0). `locks`: the nodes the
+// move rewires, X, P, S, G, the target and its parent (Meister and Bittner 2018); moves of one
+// batch lock disjoint sets.
+struct Proposal {
+  std::uint32_t x = kNone, target = kNone;
+  double gain = 0;
+  std::array<std::uint32_t, 6> locks{};
+};
+
 class Reinserter {
  public:
   // `in_box`: Area(S ∩ B_n) of the input's boxes (alpha > 0).
@@ -112,7 +159,15 @@ class Reinserter {
 
   // Removes X and inserts it where p drops most; false (and the tree unchanged) when no place
   // is better than its own.
-  bool move(std::uint32_t x);
+  bool move(std::uint32_t x, Scratch& sc);
+  // move() of each node in turn until `stop` says so; the moves made.
+  std::size_t sequential_round(std::span<const std::uint32_t> nodes, Scratch& sc,
+                               const std::function<bool()>& stop);
+  // Meister and Bittner 2018: every node's best move on the same tree, in parallel, then the
+  // non-conflicting ones by gain. When they do not lower p together the round is undone and
+  // made sequentially. Into log.moves, .proposed and .fell_back.
+  void batched_round(std::span<const std::uint32_t> nodes, Workspace& w, ReinsertionRound& log,
+                     const std::function<bool()>& stop);
   // The nodes to move in a round: the largest terms of p first.
   std::vector<std::uint32_t> costliest(std::size_t k) const;
   Objective tracked() const;
@@ -122,19 +177,52 @@ class Reinserter {
  private:
   double c_n(std::uint32_t n) const { return t_.leaf(n) ? o_.cost.c_i * t_.count[n] : o_.cost.c_t; }
   double area(std::uint32_t n) const { return double(t_.box[n].area()); }
-  void refit_up(std::uint32_t from);
-  void detach(std::uint32_t x);
-  void attach(std::uint32_t x, std::uint32_t target);
-  void undo(std::uint32_t x);
-  std::vector<Position> search(std::uint32_t x, std::uint32_t s) const;
-  double position_sah(std::uint32_t x, std::uint32_t target) const;
+  // The tree as if sc.x were removed.
+  const Boxf& box(std::uint32_t n, const Scratch& sc) const {
+    return sc.path_stamp[n] == sc.move ? sc.path[sc.path_slot[n]].box : t_.box[n];
+  }
+  double own(std::uint32_t n, const Scratch& sc) const {
+    return sc.path_stamp[n] == sc.move ? sc.path[sc.path_slot[n]].own : own_[n];
+  }
+  double area(std::uint32_t n, const Scratch& sc) const { return double(box(n, sc).area()); }
+  std::uint32_t parent(std::uint32_t n, const Scratch& sc) const {
+    return n == sc.s ? sc.g : t_.parent[n];
+  }
+  std::uint32_t child(std::uint32_t n, int i, const Scratch& sc) const {
+    const std::uint32_t c = t_.child[n][i];
+    return c == sc.p ? sc.s : c;
+  }
+  void remove(std::uint32_t x, Scratch& sc) const;
+  std::vector<Position> search(std::uint32_t x, const Scratch& sc) const;
+  double position_sah(std::uint32_t x, std::uint32_t target, const Scratch& sc) const;
   struct Change {
     std::uint32_t node;
     double in_box;
   };
-  void score_epo(std::uint32_t x, Position& pos, std::vector<Change>* changes = nullptr);
-  double query(std::uint32_t n, const Boxf& b);
+  void score_epo(std::uint32_t x, Position& pos, Scratch& sc,
+                 std::vector<Change>* changes = nullptr) const;
+  double query(std::uint32_t n, const Boxf& b, Scratch& sc) const;
+  Proposal propose(std::uint32_t x, Scratch& sc, std::vector<Change>* changes) const;
+
+  void refit_up(std::uint32_t from);
+  void detach(std::uint32_t x);
+  void attach(std::uint32_t x, std::uint32_t target);
   void apply(const std::vector<Change>& changes);
+
+  // A batch's nodes as they were before it, to find what changed and to undo it.
+  struct Saved {
+    std::uint32_t node;
+    Boxf box;
+    std::array<std::uint32_t, 2> child;
+    std::uint32_t parent;
+    double own, in_box, term;
+  };
+  std::vector<Proposal> independent(std::vector<Proposal> proposals) const;
+  bool still_valid(const Proposal& pr) const;
+  void journal(const Proposal& pr, std::vector<Saved>& saved, std::vector<bool>& seen) const;
+  void refresh(const std::vector<Saved>& saved);
+  void resum();
+
   double p_scale_sah() const { return root_area_ > 0 ? (1 - o_.alpha) / root_area_ : 0.0; }
   double p_scale_epo() const {
     return index_ && index_->total() > 0 ? o_.alpha / index_->total() : 0.0;
@@ -148,19 +236,6 @@ class Reinserter {
   std::vector<double> term_;    // C_n (Area(S ∩ B_n) - own_[n]), unnormalised EPO term
   double sah_sum_ = 0, epo_sum_ = 0, root_area_ = 0;
   double tolerance_ = 0;  // what a move must gain: more than rounding can
-  // Of the move under way: the path G..root above X's old place, with its boxes and areas
-  // before the move, and per-node marks.
-  struct Saved {
-    std::uint32_t node;
-    double own;
-  };
-  std::vector<Saved> path_;
-  double saved_sah_ = 0;
-  std::uint32_t move_id_ = 0;
-  std::uint32_t candidate_id_ = 0;
-  std::vector<std::uint32_t> on_path_, above_target_, memo_stamp_;
-  std::vector<Boxf> saved_box_, memo_box_;
-  std::vector<double> memo_in_box_;
 };
 
 Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
@@ -171,12 +246,6 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
   own_.assign(n, 0.0);
   in_box_.assign(n, 0.0);
   term_.assign(n, 0.0);
-  on_path_.assign(n, 0);
-  above_target_.assign(n, 0);
-  memo_stamp_.assign(n, 0);
-  saved_box_.resize(n);
-  memo_box_.resize(n);
-  memo_in_box_.resize(n);
   const std::vector<std::uint32_t> order = preorder(t_);
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const std::uint32_t i = *it;
@@ -199,15 +268,20 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
       for (std::size_t i = b; i < e; ++i)
         if (!(t_.box[i] == bvh.nodes[i].bounds)) in_box_[i] = index_->area_in(t_.box[i]);
     });
+    for (std::uint32_t i : order) term_[i] = c_n(i) * (in_box_[i] - own_[i]);
   }
-  for (std::uint32_t i : order) {
-    sah_sum_ += c_n(i) * area(i);
-    if (!index_) continue;
-    term_[i] = c_n(i) * (in_box_[i] - own_[i]);
-    epo_sum_ += term_[i];
-  }
+  resum();
   root_area_ = area(t_.root);
   tolerance_ = 1e-12 * std::abs(tracked().p);
+}
+
+// The sums in a fixed order: the same bits however the terms came about.
+void Reinserter::resum() {
+  sah_sum_ = epo_sum_ = 0;
+  for (std::uint32_t i : preorder(t_)) {
+    sah_sum_ += c_n(i) * area(i);
+    if (index_) epo_sum_ += term_[i];
+  }
 }
 
 Objective Reinserter::tracked() const {
@@ -235,69 +309,33 @@ std::vector<std::uint32_t> Reinserter::costliest(std::size_t k) const {
   return v;
 }
 
-void Reinserter::refit_up(std::uint32_t from) {
-  for (std::uint32_t a = from; a != kNone; a = t_.parent[a]) {
-    const double before = area(a);
-    t_.box[a] = join(t_.box[t_.child[a][0]], t_.box[t_.child[a][1]]);
-    own_[a] = own_[t_.child[a][0]] + own_[t_.child[a][1]];
-    sah_sum_ += o_.cost.c_t * (area(a) - before);
+// The overlay of X's removal: the boxes and sums refit_up() would give G..root after detach().
+void Reinserter::remove(std::uint32_t x, Scratch& sc) const {
+  sc.next_move();
+  sc.x = x;
+  sc.p = t_.parent[x];
+  sc.s = t_.sibling(x);
+  sc.g = t_.parent[sc.p];
+  sc.path.clear();
+  for (std::uint32_t a = sc.g; a != kNone; a = t_.parent[a]) {
+    const std::uint32_t c0 = child(a, 0, sc), c1 = child(a, 1, sc);
+    sc.path.push_back({a, join(box(c0, sc), box(c1, sc)), own(c0, sc) + own(c1, sc)});
+    sc.path_slot[a] = std::uint32_t(sc.path.size() - 1);
+    sc.path_stamp[a] = sc.move;
   }
 }
 
-// X's sibling S takes its parent P's place under G; G and above are refit.
-void Reinserter::detach(std::uint32_t x) {
-  const std::uint32_t p = t_.parent[x], s = t_.sibling(x), g = t_.parent[p];
-  saved_sah_ = sah_sum_;
-  ++move_id_;
-  path_.clear();
-  for (std::uint32_t a = g; a != kNone; a = t_.parent[a]) {
-    path_.push_back({a, own_[a]});
-    saved_box_[a] = t_.box[a];
-    on_path_[a] = move_id_;
-  }
-  t_.child[g][t_.slot(p)] = s;
-  t_.parent[s] = g;
-  sah_sum_ -= o_.cost.c_t * area(p);
-  refit_up(g);
-}
-
-// The inverse of detach(): the same boxes and sums, bit for bit.
-void Reinserter::undo(std::uint32_t x) {
-  const std::uint32_t p = t_.parent[x], s = t_.sibling(x), g = path_.front().node;
-  t_.child[g][t_.child[g][0] == s ? 0 : 1] = p;
-  t_.parent[s] = p;
-  for (const Saved& v : path_) {
-    t_.box[v.node] = saved_box_[v.node];
-    own_[v.node] = v.own;
-  }
-  sah_sum_ = saved_sah_;
-}
-
-// X goes under N (P's id, which detach() freed) beside `target`.
-void Reinserter::attach(std::uint32_t x, std::uint32_t target) {
-  const std::uint32_t n = t_.parent[x], above = t_.parent[target];
-  if (above == kNone)
-    t_.root = n;
-  else
-    t_.child[above][t_.slot(target)] = n;
-  t_.parent[n] = above;
-  t_.child[n] = {target, x};
-  t_.parent[target] = n;
-  sah_sum_ += o_.cost.c_t * area(n);  // refit_up adds the change from P's box to N's
-  refit_up(n);
-}
-
-double Reinserter::position_sah(std::uint32_t x, std::uint32_t target) const {
+double Reinserter::position_sah(std::uint32_t x, std::uint32_t target, const Scratch& sc) const {
   const Boxf& bx = t_.box[x];
-  double cost = o_.cost.c_t * join(t_.box[target], bx).area();
-  for (std::uint32_t a = t_.parent[target]; a != kNone; a = t_.parent[a])
-    cost += o_.cost.c_t * (double(join(t_.box[a], bx).area()) - area(a));
+  double cost = o_.cost.c_t * join(box(target, sc), bx).area();
+  for (std::uint32_t a = parent(target, sc); a != kNone; a = parent(a, sc))
+    cost += o_.cost.c_t * (double(join(box(a, sc), bx).area()) - area(a, sc));
   return cost;
 }
 
 // Branch and bound on the induced cost (Bittner et al. 2013): the cheapest positions other than
 // S, X's own, cheapest first; `candidates` of them when EPO is to choose, else one.
-std::vector<Position> Reinserter::search(std::uint32_t x, std::uint32_t s) const {
+std::vector<Position> Reinserter::search(std::uint32_t x, const Scratch& sc) const {
   const std::size_t k = index_ ? std::size_t(std::max(1, o_.candidates)) : 1;
   const Boxf& bx = t_.box[x];
   const double c_t = o_.cost.c_t, floor = c_t * bx.area();
@@ -317,9 +355,9 @@ std::vector<Position> Reinserter::search(std::uint32_t x, std::uint32_t s) const
   while (!queue.empty() && queue.top().lower < bound()) {
     const Entry e = queue.top();
     queue.pop();
-    const double joined = join(t_.box[e.node], bx).area();
+    const double joined = join(box(e.node, sc), bx).area();
     const double cost = c_t * joined + e.induced;
-    if (e.node != s && cost < bound()) {
+    if (e.node != sc.s && cost < bound()) {
       const Position pos{e.node, cost};
       best.insert(
           std::upper_bound(best.begin(), best.end(), pos,
@@ -328,81 +366,73 @@ std::vector<Position> Reinserter::search(std::uint32_t x, std::uint32_t s) const
       if (best.size() > k) best.pop_back();
     }
     if (t_.leaf(e.node)) continue;
-    const double induced = e.induced + c_t * (joined - area(e.node));
+    const double induced = e.induced + c_t * (joined - area(e.node, sc));
     if (induced + floor < bound())
-      for (std::uint32_t c : t_.child[e.node]) queue.push({induced + floor, induced, c});
+      for (int i = 0; i < 2; ++i) queue.push({induced + floor, induced, child(e.node, i, sc)});
   }
   return best;
 }
 
 // Area(S ∩ b) for node n's box-to-be `b`: its current value when unchanged, else a query kept for
-// the rest of the move.
-double Reinserter::query(std::uint32_t n, const Boxf& b) {
-  if (b == (on_path_[n] == move_id_ ? saved_box_[n] : t_.box[n])) return in_box_[n];
-  if (memo_stamp_[n] == move_id_ && memo_box_[n] == b) return memo_in_box_[n];
+// the rest of the move. A node has one box-to-be per move (grown by X above the target, shrunk
+// on G's path), so the memo needs no key but the stamp.
+double Reinserter::query(std::uint32_t n, const Boxf& b, Scratch& sc) const {
+  if (b == t_.box[n]) return in_box_[n];
+  if (sc.memo_stamp[n] == sc.move) return sc.memo[n];
   const double a = index_->area_in(b);
-  memo_stamp_[n] = move_id_;
-  memo_box_[n] = b;
-  memo_in_box_[n] = a;
+  sc.memo_stamp[n] = sc.move;
+  sc.memo[n] = a;
   return a;
 }
 
 // The change of the unnormalised EPO sum if X goes beside pos.node, into pos.epo: the nodes
 // above the target gain X's triangles (up to the lowest common ancestor with G, X's old place),
-// those of G's path below it lose them, N comes and P goes. `changes` receives their new
-// Area(S ∩ B).
-void Reinserter::score_epo(std::uint32_t x, Position& pos, std::vector<Change>* changes) {
+// those of G's path below it lose them, N comes and P goes. `changes` receives the new
+// Area(S ∩ B) of every node whose term changes, in the order apply() sums them.
+void Reinserter::score_epo(std::uint32_t x, Position& pos, Scratch& sc,
+                           std::vector<Change>* changes) const {
   const Boxf& bx = t_.box[x];
   const double c_t = o_.cost.c_t;
-  ++candidate_id_;
+  sc.next_candidate();
   double delta = 0;
-  std::uint32_t a = t_.parent[pos.node];
-  for (; a != kNone && on_path_[a] != move_id_; a = t_.parent[a]) {
-    const double q = query(a, join(t_.box[a], bx));
+  std::uint32_t a = parent(pos.node, sc);
+  for (; a != kNone && sc.path_stamp[a] != sc.move; a = parent(a, sc)) {
+    const double q = query(a, join(t_.box[a], bx), sc);
     delta += c_t * (q - own_[a] - own_[x]) - term_[a];
     if (changes) changes->push_back({a, q});
   }
-  for (; a != kNone; a = t_.parent[a]) above_target_[a] = candidate_id_;
-  for (const Saved& v : path_) {
-    if (above_target_[v.node] == candidate_id_) continue;
-    const double q = query(v.node, t_.box[v.node]);
-    delta += c_t * (q - own_[v.node]) - term_[v.node];
+  for (; a != kNone; a = t_.parent[a]) sc.above_target[a] = sc.candidate;
+  for (const Scratch::Refit& v : sc.path) {
+    if (sc.above_target[v.node] == sc.candidate) continue;
+    const double q = query(v.node, v.box, sc);
+    delta += c_t * (q - v.own) - term_[v.node];
     if (changes) changes->push_back({v.node, q});
   }
-  if (!changes) pos.in_box = index_->area_in(join(t_.box[pos.node], bx));
-  const std::uint32_t n = t_.parent[x];
-  delta += c_t * (pos.in_box - own_[pos.node] - own_[x]) - term_[n];
-  if (changes) changes->push_back({n, pos.in_box});
+  if (!changes) pos.in_box = index_->area_in(join(box(pos.node, sc), bx));
+  delta += c_t * (pos.in_box - own(pos.node, sc) - own_[x]) - term_[sc.p];
   pos.epo = delta;
+  if (!changes) return;
+  changes->push_back({sc.p, pos.in_box});
+  // From the common ancestor up the boxes stay, but the sums of the areas are refit.
+  for (const Scratch::Refit& v : sc.path)
+    if (sc.above_target[v.node] == sc.candidate) changes->push_back({v.node, in_box_[v.node]});
 }
 
-// After attach(): the new terms of the nodes that changed, and of those above the common
-// ancestor, whose sums were refit.
-void Reinserter::apply(const std::vector<Change>& changes) {
-  const auto set = [&](std::uint32_t n, double q) {
-    in_box_[n] = q;
-    const double term = c_n(n) * (q - own_[n]);
-    epo_sum_ += term - term_[n];
-    term_[n] = term;
-  };
-  for (const Change& c : changes) set(c.node, c.in_box);
-  for (const Saved& v : path_)
-    if (above_target_[v.node] == candidate_id_) set(v.node, in_box_[v.node]);
-}
-
-bool Reinserter::move(std::uint32_t x) {
-  if (x == t_.root || t_.parent[x] == t_.root) return false;
-  const std::uint32_t s = t_.sibling(x);
-  detach(x);
-  const double own_place = position_sah(x, s);
-  std::vector<Position> places = search(x, s);
+// X's best move on the tree as it is, which stays untouched. `changes` (alpha > 0): the move's
+// new Area(S ∩ B), for apply().
+Proposal Reinserter::propose(std::uint32_t x, Scratch& sc, std::vector<Change>* changes) const {
+  Proposal r{x};
+  if (x == t_.root || t_.parent[x] == t_.root) return r;
+  remove(x, sc);
+  const double own_place = position_sah(x, sc.s, sc);
+  std::vector<Position> places = search(x, sc);
   std::size_t best = places.size();
   double best_gain = -tolerance_;
   for (std::size_t i = 0; i < places.size(); ++i) {
     Position& pos = places[i];
     double gain = p_scale_sah() * (pos.sah - own_place);
     if (index_) {
-      score_epo(x, pos);
+      score_epo(x, pos, sc);
       gain += p_scale_epo() * pos.epo;
     }
     if (gain < best_gain) {
@@ -410,15 +440,175 @@ bool Reinserter::move(std::uint32_t x) {
       best = i;
     }
   }
-  if (best == places.size()) {
-    undo(x);
-    return false;
+  if (best == places.size()) return r;
+  r.target = places[best].node;
+  r.gain = best_gain;
+  r.locks = {x, sc.p, sc.s, sc.g, r.target, parent(r.target, sc)};
+  if (changes && index_) score_epo(x, places[best], sc, changes);
+  return r;
+}
+
+void Reinserter::refit_up(std::uint32_t from) {
+  for (std::uint32_t a = from; a != kNone; a = t_.parent[a]) {
+    const double before = area(a);
+    t_.box[a] = join(t_.box[t_.child[a][0]], t_.box[t_.child[a][1]]);
+    own_[a] = own_[t_.child[a][0]] + own_[t_.child[a][1]];
+    sah_sum_ += o_.cost.c_t * (area(a) - before);
   }
+}
+
+// X's sibling S takes its parent P's place under G; G and above are refit.
+void Reinserter::detach(std::uint32_t x) {
+  const std::uint32_t p = t_.parent[x], s = t_.sibling(x), g = t_.parent[p];
+  t_.child[g][t_.slot(p)] = s;
+  t_.parent[s] = g;
+  sah_sum_ -= o_.cost.c_t * area(p);
+  refit_up(g);
+}
+
+// X goes under N (P's id, which detach() freed) beside `target`.
+void Reinserter::attach(std::uint32_t x, std::uint32_t target) {
+  const std::uint32_t n = t_.parent[x], above = t_.parent[target];
+  if (above == kNone)
+    t_.root = n;
+  else
+    t_.child[above][t_.slot(target)] = n;
+  t_.parent[n] = above;
+  t_.child[n] = {target, x};
+  t_.parent[target] = n;
+  sah_sum_ += o_.cost.c_t * area(n);  // refit_up adds the change from P's box to N's
+  refit_up(n);
+}
+
+// After attach(): the new terms of the nodes that changed.
+void Reinserter::apply(const std::vector<Change>& changes) {
+  for (const Change& c : changes) {
+    in_box_[c.node] = c.in_box;
+    const double term = c_n(c.node) * (c.in_box - own_[c.node]);
+    epo_sum_ += term - term_[c.node];
+    term_[c.node] = term;
+  }
+}
+
+bool Reinserter::move(std::uint32_t x, Scratch& sc) {
   std::vector<Change> changes;
-  if (index_) score_epo(x, places[best], &changes);
-  attach(x, places[best].node);
+  const Proposal pr = propose(x, sc, &changes);
+  if (pr.target == kNone) return false;
+  detach(x);
+  attach(x, pr.target);
   if (index_) apply(changes);
   return true;
+}
+
+std::size_t Reinserter::sequential_round(std::span<const std::uint32_t> nodes, Scratch& sc,
+                                         const std::function<bool()>& stop) {
+  std::size_t moves = 0;
+  for (std::uint32_t x : nodes) {
+    if (stop()) break;
+    moves += move(x, sc);
+  }
+  return moves;
+}
+
+// The gaining proposals by gain (ties by node id), each taken when it locks no node an earlier
+// one took: the batch depends on the tree only.
+std::vector<Proposal> Reinserter::independent(std::vector<Proposal> proposals) const {
+  std::erase_if(proposals, [](const Proposal& p) { return p.target == kNone; });
+  std::ranges::sort(proposals, [](const Proposal& a, const Proposal& b) {
+    return a.gain != b.gain ? a.gain < b.gain : a.x < b.x;
+  });
+  std::vector<bool> locked(t_.box.size());
+  std::vector<Proposal> taken;
+  for (const Proposal& pr : proposals) {
+    const auto free = [&](std::uint32_t n) { return n == kNone || !locked[n]; };
+    if (!std::ranges::all_of(pr.locks, free)) continue;
+    for (std::uint32_t n : pr.locks)
+      if (n != kNone) locked[n] = true;
+    taken.push_back(pr);
+  }
+  return taken;
+}
+
+// Disjoint locks keep every move's own nodes as they were searched, but an earlier move may have
+// carried an ancestor of the target into X's subtree.
+bool Reinserter::still_valid(const Proposal& pr) const {
+  const std::uint32_t x = pr.x;
+  if (x == t_.root || t_.parent[x] == t_.root) return false;
+  if (pr.target == t_.parent[x] || pr.target == t_.sibling(x)) return false;
+  for (std::uint32_t a = pr.target; a != kNone; a = t_.parent[a])
+    if (a == x) return false;
+  return true;
+}
+
+// Saves, once per batch, every node the move's detach() and attach() will change: P, S and the
+// paths from G and from the target to the root.
+void Reinserter::journal(const Proposal& pr, std::vector<Saved>& saved,
+                         std::vector<bool>& seen) const {
+  const auto keep = [&](std::uint32_t n) {
+    if (seen[n]) return;
+    seen[n] = true;
+    saved.push_back({n, t_.box[n], t_.child[n], t_.parent[n], own_[n], in_box_[n], term_[n]});
+  };
+  const std::uint32_t p = t_.parent[pr.x];
+  keep(p);
+  keep(t_.sibling(pr.x));
+  for (std::uint32_t a = t_.parent[p]; a != kNone; a = t_.parent[a]) keep(a);
+  for (std::uint32_t a = pr.target; a != kNone; a = t_.parent[a]) keep(a);
+}
+
+// After a batch: Area(S ∩ B_n) queried again, in parallel, where a box changed, the terms of every
+// node a move touched, and the sums.
+void Reinserter::refresh(const std::vector<Saved>& saved) {
+  if (index_) {
+    std::vector<std::uint32_t> changed;
+    for (const Saved& v : saved)
+      if (!(t_.box[v.node] == v.box)) changed.push_back(v.node);
+    parallel_chunks(changed.size(), 16, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) in_box_[changed[i]] = index_->area_in(t_.box[changed[i]]);
+    });
+    for (const Saved& v : saved) term_[v.node] = c_n(v.node) * (in_box_[v.node] - own_[v.node]);
+  }
+  resum();
+}
+
+void Reinserter::batched_round(std::span<const std::uint32_t> nodes, Workspace& w,
+                               ReinsertionRound& log, const std::function<bool()>& stop) {
+  std::vector<Proposal> proposals(nodes.size());
+  parallel_chunks(nodes.size(), 16, [&](std::size_t b, std::size_t e) {
+    Scratch& sc = w.local();
+    for (std::size_t i = b; i < e; ++i) proposals[i] = propose(nodes[i], sc, nullptr);
+  });
+  const double p = tracked().p, sah_sum = sah_sum_, epo_sum = epo_sum_;
+  const std::uint32_t root = t_.root;
+  std::vector<Saved> saved;
+  std::vector<bool> seen(t_.box.size());
+  log.proposed = std::size_t(
+      std::ranges::count_if(proposals, [](const Proposal& pr) { return pr.target != kNone; }));
+  log.moves = 0;
+  for (const Proposal& pr : independent(std::move(proposals))) {
+    if (!still_valid(pr)) continue;
+    journal(pr, saved, seen);
+    detach(pr.x);
+    attach(pr.x, pr.target);
+    ++log.moves;
+  }
+  refresh(saved);
+  // Each gain was measured alone; together the moves could lose (they share the ancestors'
+  // boxes). Then the round is made move by move, each of which gains.
+  if (log.moves == 0 || tracked().p < p - tolerance_) return;
+  for (const Saved& v : saved) {
+    t_.box[v.node] = v.box;
+    t_.child[v.node] = v.child;
+    t_.parent[v.node] = v.parent;
+    own_[v.node] = v.own;
+    in_box_[v.node] = v.in_box;
+    term_[v.node] = v.term;
+  }
+  t_.root = root;
+  sah_sum_ = sah_sum;
+  epo_sum_ = epo_sum;
+  log.fell_back = true;
+  log.moves = sequential_round(nodes, w.local(), stop);
 }
 
 }  // namespace
@@ -445,17 +635,24 @@ ReinsertionResult optimize_reinsertion(
   if (measuring) r.input_measured = r.output_measured = options.measured_cost(bvh);
   std::size_t slice = 0;
   bool out_of_time = false;
+  const auto stop = [&] { return timed && (out_of_time = seconds() > options.time_limit); };
+  const bool batched = options.schedule == OptSchedule::batched;
+  const std::size_t n = bvh.nodes.size();
+  Workspace workspace([n] { return Scratch(n); });
   for (int round = 1; round <= options.iterations && !out_of_time; ++round) {
+    // A batch is made whole: the time is checked before it.
+    if (batched && stop()) break;
     const std::vector<std::uint32_t> ranked = opt.costliest((slice + 1) * batch);
     if (ranked.size() <= slice * batch) break;
     ReinsertionRound log;
     log.round = round;
     std::optional<Reinserter> before;
     if (measuring) before = opt;
-    for (std::size_t i = slice * batch; i < ranked.size(); ++i) {
-      if (timed && (out_of_time = seconds() > options.time_limit)) break;
-      log.moves += opt.move(ranked[i]);
-    }
+    const std::span<const std::uint32_t> nodes(ranked.begin() + slice * batch, ranked.end());
+    if (batched)
+      opt.batched_round(nodes, workspace, log, stop);
+    else
+      log.moves = opt.sequential_round(nodes, workspace.local(), stop);
     if (measuring && log.moves > 0) {
       std::vector<std::uint32_t> ids;
       log.measured = options.measured_cost(to_bvh(opt.tree(), bvh, ids));
@@ -496,6 +693,7 @@ ReinsertionOptions reinsertion_options(const BuildOptions& o) {
   r.alpha = o.opt_alpha;
   r.iterations = o.opt_iterations;
   r.candidates = o.opt_candidates;
+  r.schedule = o.opt_schedule;
   return r;
 }
 

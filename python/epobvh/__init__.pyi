@@ -103,6 +103,7 @@ def build(
     opt_alpha: float = ...,
     opt_iterations: int = ...,
     opt_candidates: int = ...,
+    opt_schedule: str = ...,
     width: int = ...,
     wide_max_leaf: int = ...,
     threads: int = ...,

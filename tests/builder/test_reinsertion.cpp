@@ -1,10 +1,12 @@
 // The reinsertion optimiser: valid trees never worse than their input in p (by the metrics' exact
 // SAH and EPO), better where reinsertion clearly helps, bookkeeping that matches the exact terms,
-// the same tree for any thread count, and the "+opt" builders.
+// the same tree for any thread count, and the "+opt" builders; all of it for both schedules, and
+// the batched schedule's conflicts on a tree made by hand.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,11 +28,17 @@ std::vector<Triangle> scene(const std::string& kind, std::size_t tris = 1500) {
   return make_builtin({kind, tris, 3});
 }
 
-ReinsertionOptions options(double alpha, int iterations = 4) {
+ReinsertionOptions options(double alpha, int iterations = 4,
+                           OptSchedule schedule = OptSchedule::sequential) {
   ReinsertionOptions o;
   o.alpha = alpha;
   o.iterations = iterations;
+  o.schedule = schedule;
   return o;
+}
+
+ReinsertionOptions batched(double alpha, int iterations = 4) {
+  return options(alpha, iterations, OptSchedule::batched);
 }
 
 double exact_p(const Bvh& bvh, const std::vector<Triangle>& t, double alpha) {
@@ -105,6 +113,151 @@ TEST(Reinsertion, SameTreeForAnyThreadCount) {
   }
 }
 
+TEST(BatchedReinsertion, ValidAndNeverWorseOnEveryInput) {
+  for (const std::string kind : {"room", "tilted", "slivers"}) {
+    const auto t = scene(kind);
+    for (const std::string builder : {"sah", "sbvh", "epo", "embree-high"}) {
+      const Bvh in = build(t, builder, {});
+      for (double alpha : {0.0, 0.5}) {
+        const ReinsertionResult r = optimize_reinsertion(in, t, batched(alpha));
+        const std::string what = kind + " " + builder + " " + std::to_string(alpha);
+        EXPECT_EQ(validate(r.bvh, t), std::vector<std::string>{}) << what;
+        EXPECT_EQ(r.bvh.refs.size(), in.refs.size()) << what;
+        EXPECT_LE(exact_p(r.bvh, t, alpha), exact_p(in, t, alpha) * (1 + 1e-12)) << what;
+        EXPECT_TRUE(near(r.output.sah, sah(r.bvh, {}))) << what;
+        if (alpha > 0) EXPECT_TRUE(near(r.output.epo, epo(r.bvh, t).epo)) << what;
+      }
+    }
+  }
+}
+
+// Every round's bookkeeping is recomputed after its batch: exact where every triangle lies whole
+// in its one leaf, round after round (each round's tracked p is compared with the exact p of the
+// tree after that many rounds).
+TEST(BatchedReinsertion, BookkeepingIsExact) {
+  for (const std::string kind : {"room", "tilted", "foliage"}) {
+    const auto t = scene(kind);
+    for (const std::string builder : {"median", "sah", "epo"}) {
+      const Bvh in = build(t, builder, {});
+      const ReinsertionResult r = optimize_reinsertion(in, t, batched(0.5));
+      const std::string what = kind + " " + builder;
+      EXPECT_TRUE(near(r.tracked.sah, sah(r.bvh, {}))) << what;
+      EXPECT_TRUE(near(r.tracked.epo, epo(r.bvh, t).epo)) << what;
+      ASSERT_FALSE(r.rounds.empty()) << what;
+      const ReinsertionResult first = optimize_reinsertion(in, t, batched(0.5, 1));
+      EXPECT_TRUE(near(first.rounds[0].objective.p, exact_p(first.bvh, t, 0.5))) << what;
+    }
+  }
+}
+
+// Batches are made (not only their sequential fallback), they lower p round after round, and the
+// median tree improves as much as with sequential moves, within a few percent.
+TEST(BatchedReinsertion, BatchesImproveTheMedianTree) {
+  const auto t = scene("room", 4000);
+  const Bvh in = build(t, "median", {});
+  const ReinsertionResult r = optimize_reinsertion(in, t, batched(0.5, 20));
+  const ReinsertionResult seq = optimize_reinsertion(in, t, options(0.5, 20));
+  EXPECT_FALSE(r.kept_input);
+  std::size_t batches = 0;
+  double p = r.input.p;
+  for (const ReinsertionRound& round : r.rounds) {
+    EXPECT_LE(round.moves, round.proposed) << round.round;
+    EXPECT_LE(round.objective.p, p) << round.round;
+    p = round.objective.p;
+    batches += !round.fell_back && round.moves > 1;
+  }
+  EXPECT_GT(batches, 0u);
+  EXPECT_LT(exact_p(r.bvh, t, 0.5), 0.9 * exact_p(in, t, 0.5));
+  EXPECT_LT(exact_p(r.bvh, t, 0.5), 1.05 * exact_p(seq.bvh, t, 0.5));
+}
+
+TEST(BatchedReinsertion, SameTreeForAnyThreadCount) {
+  const auto t = scene("room", 6000);
+  const Bvh in = build(t, "sbvh", {});
+  for (double alpha : {0.0, 0.5}) {
+    Bvh one;
+    {
+      ThreadLimit limit(1);
+      one = optimize_reinsertion(in, t, batched(alpha, 3)).bvh;
+    }
+    ThreadLimit limit(2);
+    const Bvh two = optimize_reinsertion(in, t, batched(alpha, 3)).bvh;
+    EXPECT_FALSE(one == in) << alpha;
+    EXPECT_TRUE(one == two) << alpha;
+  }
+}
+
+// A tree of single-triangle leaves: leaf i references triangle i.
+struct Shape {
+  int leaf = -1;
+  std::vector<Shape> kids;
+};
+
+Bvh make_bvh(const Shape& root, const std::vector<Triangle>& t) {
+  Bvh b;
+  b.triangle_count = std::uint32_t(t.size());
+  b.nodes.resize(1);
+  const std::function<void(std::size_t, const Shape&)> fill = [&](std::size_t at, const Shape& s) {
+    if (s.leaf >= 0) {
+      b.nodes[at] = {t[s.leaf].bounds(), std::uint32_t(b.refs.size()), 1};
+      b.refs.push_back(std::uint32_t(s.leaf));
+      return;
+    }
+    const std::size_t c = b.nodes.size();
+    b.nodes.resize(c + 2);
+    fill(c, s.kids[0]);
+    fill(c + 1, s.kids[1]);
+    b.nodes[at] = {join(b.nodes[c].bounds, b.nodes[c + 1].bounds), std::uint32_t(c), 0};
+  };
+  fill(0, root);
+  return b;
+}
+
+Shape leaf(int i) { return {i, {}}; }
+Shape pair(Shape a, Shape b) { return {-1, {std::move(a), std::move(b)}}; }
+
+// ((A, B), (C, D)) with A beside C and B beside D in space: every leaf gains by a move, and all
+// four moves lock the root (their G), so a batch makes one: the best single move, which is the
+// best of the twelve trees ((t, (u, (v, w))), every top t and second u) one move reaches, by
+// brute force.
+TEST(BatchedReinsertion, MovesThatShareANodeAreNotBatched) {
+  const auto tri = [](float x, float z) {
+    return Triangle{{x, 0, z}, {x + 1, 0, z}, {x, 1, z + 0.5f}};
+  };
+  const std::vector<Triangle> t = {tri(0, 0), tri(20, 0.3f), tri(1.5f, 0.1f), tri(21, 0.7f)};
+  const Bvh in = make_bvh(pair(pair(leaf(0), leaf(1)), pair(leaf(2), leaf(3))), t);
+  ASSERT_EQ(validate(in, t), std::vector<std::string>{});
+  ReinsertionOptions o = batched(0.5, 1);
+  o.batch = 1;  // every movable node in the one round
+  const ReinsertionResult r = optimize_reinsertion(in, t, o);
+  ASSERT_EQ(r.rounds.size(), 1u);
+  EXPECT_EQ(r.rounds[0].proposed, 4u);
+  EXPECT_EQ(r.rounds[0].moves, 1u);
+  EXPECT_FALSE(r.rounds[0].fell_back);
+  EXPECT_EQ(validate(r.bvh, t), std::vector<std::string>{});
+  double best = INFINITY;
+  for (int top = 0; top < 4; ++top)
+    for (int second = 0; second < 4; ++second) {
+      if (second == top) continue;
+      std::vector<int> rest;
+      for (int i = 0; i < 4; ++i)
+        if (i != top && i != second) rest.push_back(i);
+      const Shape s = pair(leaf(top), pair(leaf(second), pair(leaf(rest[0]), leaf(rest[1]))));
+      best = std::min(best, exact_p(make_bvh(s, t), t, 0.5));
+    }
+  EXPECT_LT(best, exact_p(in, t, 0.5));
+  EXPECT_TRUE(near(exact_p(r.bvh, t, 0.5), best)) << exact_p(r.bvh, t, 0.5) << " " << best;
+  // Sequentially the second move sees the first one's tree and makes the balanced tree of the
+  // two spatial pairs, which one move cannot reach.
+  const ReinsertionResult seq = optimize_reinsertion(in, t, [&] {
+    ReinsertionOptions s = o;
+    s.schedule = OptSchedule::sequential;
+    return s;
+  }());
+  EXPECT_GT(seq.rounds[0].moves, 1u);
+  EXPECT_LT(exact_p(seq.bvh, t, 0.5), best);
+}
+
 TEST(Reinsertion, OptSuffixBuildsAndOptimises) {
   const auto t = scene("room");
   BuildOptions o;
@@ -123,6 +276,12 @@ TEST(Reinsertion, OptSuffixBuildsAndOptimises) {
   EXPECT_TRUE(unused_reason(*find_build_option("spatial_price"), "sbvh+opt", o).empty());
   o.opt_alpha = 0;
   EXPECT_FALSE(unused_reason(*find_build_option("opt_candidates"), "sah+opt", o).empty());
+  // The schedule reaches the optimiser.
+  o.opt_alpha = 0.5;
+  find_build_option("opt_schedule")->set(o, std::string("batched"));
+  EXPECT_EQ(reinsertion_options(o).schedule, OptSchedule::batched);
+  EXPECT_TRUE(build(t, "sah+opt", o) ==
+              optimize_reinsertion(base, t, batched(o.opt_alpha, o.opt_iterations)).bvh);
 }
 
 // The measured-cost acceptance keeps a round only where the traced cost on the training rays

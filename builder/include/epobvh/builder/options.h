@@ -7,6 +7,11 @@
 
 namespace epobvh {
 
+// How the reinsertion optimiser makes its moves (reinsertion.h): one after another, or each
+// round's best moves searched in parallel on the same tree and the non-conflicting ones applied
+// together (Meister and Bittner 2018).
+enum class OptSchedule { sequential, batched };
+
 // Options shared by every builder. Their keys, flags, ranges, help and the builders that read them
 // are in option_table.h; a builder ignores what it has no use for (the Embree builders use no
 // bins, `median` no costs). The comments name the table's keys.
@@ -46,10 +51,12 @@ struct BuildOptions {
   // will become (sah_cost.h's subtree_cost_per_area), or as leaves.
   bool lookahead_subtree_frontier = true;
   // The reinsertion optimiser of the `+opt` builders (reinsertion.h): the predictor's alpha it
-  // optimises, its rounds at most, the positions per move whose exact p it compares.
+  // optimises, its rounds at most, the positions per move whose exact p it compares, and how it
+  // schedules its moves.
   double opt_alpha = 0.5;
   int opt_iterations = 8;
   int opt_candidates = 4;
+  OptSchedule opt_schedule = OptSchedule::sequential;
   // The tree's width: 2, the binary tree; 4 or 8, the binary tree collapsed into a BVH4 or BVH8
   // (builder/collapse.h) whose leaves merge binary leaves up to wide_max_leaf references.
   int width = 2;

@@ -8,8 +8,12 @@
 // ancestor, N and P change their box or Q(n), so a move's EPO change is a few exact area queries
 // (SurfaceIndex). docs/builder.md has the details.
 //
-// Moves are made one after another in a fixed order: the tree is the same for any thread count,
-// unless a time limit stops the run (then it depends on the machine's speed).
+// The moves are made one after another in a fixed order (OptSchedule::sequential), or in batches
+// (OptSchedule::batched, Meister and Bittner 2018): every node of a round is given its best move
+// on the same tree, in parallel, and the moves that rewire disjoint nodes are made together, the
+// best first; a batch that does not lower p is undone and made sequentially. Either way the tree
+// is the same for any thread count, unless a time limit stops the run (then it depends on the
+// machine's speed).
 
 #include <cmath>
 #include <cstddef>
@@ -28,6 +32,7 @@ struct ReinsertionOptions {
   double alpha = 0.5;  // 0: the SAH alone, with no EPO work at all
   int iterations = 8;  // rounds at most
   int candidates = 4;  // positions of least SAH whose exact p is compared (alpha > 0)
+  OptSchedule schedule = OptSchedule::sequential;
   // A round removes and reinserts a slice of this share of the nodes, ranked by their terms of p,
   // the costliest first. A round that gains less than min_gain of p moves on to the next slice;
   // after the last slice the optimiser stops.
@@ -54,6 +59,11 @@ struct ReinsertionRound {
   // With measured_cost: the round's tree's measured cost, and whether the round was kept.
   double measured = NAN;
   bool accepted = true;
+  // Batched: the proposals that gained, of which the batch made those that locked no node a
+  // better one had locked and were still valid; fell_back: the batch did not lower p, so it was
+  // undone and the round made move by move (`moves` are then those).
+  std::size_t proposed = 0;
+  bool fell_back = false;
 };
 
 struct ReinsertionResult {
@@ -75,7 +85,8 @@ ReinsertionResult optimize_reinsertion(
     const Bvh& bvh, const std::vector<Triangle>& triangles, const ReinsertionOptions& options,
     const std::function<void(const ReinsertionRound&)>& progress = nullptr);
 
-// The reinsertion options of the build options (opt_alpha, opt_iterations, opt_candidates).
+// The reinsertion options of the build options (opt_alpha, opt_iterations, opt_candidates,
+// opt_schedule).
 ReinsertionOptions reinsertion_options(const BuildOptions& o);
 
 }  // namespace epobvh

@@ -201,6 +201,7 @@ void add_optimize_command(CLI::App& app) {
                         {"objective", to_json(round.objective)},
                         {"measured", round.measured},
                         {"accepted", round.accepted},
+                        {"batches", round.batches},
                         {"proposed", round.proposed},
                         {"fell_back", round.fell_back}});
     write_json(args->log, {{"alpha", o.alpha},

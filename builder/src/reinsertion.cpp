@@ -164,8 +164,9 @@ class Reinserter {
   std::size_t sequential_round(std::span<const std::uint32_t> nodes, Scratch& sc,
                                const std::function<bool()>& stop);
   // Meister and Bittner 2018: every node's best move on the same tree, in parallel, then the
-  // non-conflicting ones by gain. When they do not lower p together the round is undone and
-  // made sequentially. Into log.moves, .proposed and .fell_back.
+  // non-conflicting ones by gain; the nodes of the others again on the changed tree, until none
+  // is left (or options.batch_passes). A batch that does not lower p is undone and its nodes
+  // moved sequentially. Into log.moves, .proposed, .batches and .fell_back.
   void batched_round(std::span<const std::uint32_t> nodes, Workspace& w, ReinsertionRound& log,
                      const std::function<bool()>& stop);
   // The nodes to move in a round: the largest terms of p first.
@@ -217,7 +218,10 @@ class Reinserter {
     std::uint32_t parent;
     double own, in_box, term;
   };
-  std::vector<Proposal> independent(std::vector<Proposal> proposals) const;
+  std::vector<Proposal> independent(std::vector<Proposal> proposals, std::size_t& gaining,
+                                    std::vector<std::uint32_t>& blocked) const;
+  std::vector<std::uint32_t> batch(std::span<const std::uint32_t> nodes, Workspace& w,
+                                   ReinsertionRound& log, const std::function<bool()>& stop);
   bool still_valid(const Proposal& pr) const;
   void journal(const Proposal& pr, std::vector<Saved>& saved, std::vector<bool>& seen) const;
   void refresh(const std::vector<Saved>& saved);
@@ -512,8 +516,10 @@ std::size_t Reinserter::sequential_round(std::span<const std::uint32_t> nodes, S
 
 // The gaining proposals by gain (ties by node id), each taken when it locks no node an earlier
 // one took: the batch depends on the tree only.
-std::vector<Proposal> Reinserter::independent(std::vector<Proposal> proposals) const {
+std::vector<Proposal> Reinserter::independent(std::vector<Proposal> proposals, std::size_t& gaining,
+                                              std::vector<std::uint32_t>& blocked) const {
   std::erase_if(proposals, [](const Proposal& p) { return p.target == kNone; });
+  gaining += proposals.size();
   std::ranges::sort(proposals, [](const Proposal& a, const Proposal& b) {
     return a.gain != b.gain ? a.gain < b.gain : a.x < b.x;
   });
@@ -521,7 +527,10 @@ std::vector<Proposal> Reinserter::independent(std::vector<Proposal> proposals) c
   std::vector<Proposal> taken;
   for (const Proposal& pr : proposals) {
     const auto free = [&](std::uint32_t n) { return n == kNone || !locked[n]; };
-    if (!std::ranges::all_of(pr.locks, free)) continue;
+    if (!std::ranges::all_of(pr.locks, free)) {
+      blocked.push_back(pr.x);
+      continue;
+    }
     for (std::uint32_t n : pr.locks)
       if (n != kNone) locked[n] = true;
     taken.push_back(pr);
@@ -556,8 +565,8 @@ void Reinserter::journal(const Proposal& pr, std::vector<Saved>& saved,
   for (std::uint32_t a = pr.target; a != kNone; a = t_.parent[a]) keep(a);
 }
 
-// After a batch: Area(S ∩ B_n) queried again, in parallel, where a box changed, the terms of every
-// node a move touched, and the sums.
+// After a batch: Area(S ∩ B_n) queried again, in parallel, where a box changed, and the terms of
+// every node a move touched. detach() and attach() kept the SAH sum.
 void Reinserter::refresh(const std::vector<Saved>& saved) {
   if (index_) {
     std::vector<std::uint32_t> changed;
@@ -566,13 +575,20 @@ void Reinserter::refresh(const std::vector<Saved>& saved) {
     parallel_chunks(changed.size(), 16, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) in_box_[changed[i]] = index_->area_in(t_.box[changed[i]]);
     });
-    for (const Saved& v : saved) term_[v.node] = c_n(v.node) * (in_box_[v.node] - own_[v.node]);
+    for (const Saved& v : saved) {
+      term_[v.node] = c_n(v.node) * (in_box_[v.node] - own_[v.node]);
+      epo_sum_ += term_[v.node] - v.term;
+    }
   }
-  resum();
 }
 
-void Reinserter::batched_round(std::span<const std::uint32_t> nodes, Workspace& w,
-                               ReinsertionRound& log, const std::function<bool()>& stop) {
+// One batch: the proposals of `nodes` on the tree as it is, then the independent ones made. The
+// nodes whose gaining proposal a better one blocked, or an earlier move of the batch made invalid,
+// are returned to be searched again on the changed tree. A batch that does not lower p is undone
+// and its nodes moved sequentially (none returned).
+std::vector<std::uint32_t> Reinserter::batch(std::span<const std::uint32_t> nodes, Workspace& w,
+                                             ReinsertionRound& log,
+                                             const std::function<bool()>& stop) {
   std::vector<Proposal> proposals(nodes.size());
   parallel_chunks(nodes.size(), 16, [&](std::size_t b, std::size_t e) {
     Scratch& sc = w.local();
@@ -582,20 +598,26 @@ void Reinserter::batched_round(std::span<const std::uint32_t> nodes, Workspace& 
   const std::uint32_t root = t_.root;
   std::vector<Saved> saved;
   std::vector<bool> seen(t_.box.size());
-  log.proposed = std::size_t(
-      std::ranges::count_if(proposals, [](const Proposal& pr) { return pr.target != kNone; }));
-  log.moves = 0;
-  for (const Proposal& pr : independent(std::move(proposals))) {
-    if (!still_valid(pr)) continue;
+  std::vector<std::uint32_t> again;
+  std::size_t moves = 0;
+  ++log.batches;
+  for (const Proposal& pr : independent(std::move(proposals), log.proposed, again)) {
+    if (!still_valid(pr)) {
+      again.push_back(pr.x);
+      continue;
+    }
     journal(pr, saved, seen);
     detach(pr.x);
     attach(pr.x, pr.target);
-    ++log.moves;
+    ++moves;
   }
   refresh(saved);
   // Each gain was measured alone; together the moves could lose (they share the ancestors'
-  // boxes). Then the round is made move by move, each of which gains.
-  if (log.moves == 0 || tracked().p < p - tolerance_) return;
+  // boxes). Then the nodes are moved one by one, each move gaining.
+  if (moves == 0 || tracked().p < p - tolerance_) {
+    log.moves += moves;
+    return again;
+  }
   for (const Saved& v : saved) {
     t_.box[v.node] = v.box;
     t_.child[v.node] = v.child;
@@ -608,7 +630,17 @@ void Reinserter::batched_round(std::span<const std::uint32_t> nodes, Workspace& 
   sah_sum_ = sah_sum;
   epo_sum_ = epo_sum;
   log.fell_back = true;
-  log.moves = sequential_round(nodes, w.local(), stop);
+  log.moves += sequential_round(nodes, w.local(), stop);
+  return {};
+}
+
+void Reinserter::batched_round(std::span<const std::uint32_t> nodes, Workspace& w,
+                               ReinsertionRound& log, const std::function<bool()>& stop) {
+  std::vector<std::uint32_t> todo(nodes.begin(), nodes.end());
+  for (int pass = 0; !todo.empty() && (o_.batch_passes == 0 || pass < o_.batch_passes); ++pass) {
+    if (pass > 0 && stop()) break;
+    todo = batch(todo, w, log, stop);
+  }
 }
 
 }  // namespace

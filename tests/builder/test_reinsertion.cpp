@@ -161,7 +161,8 @@ TEST(BatchedReinsertion, BatchesImproveTheMedianTree) {
   std::size_t batches = 0;
   double p = r.input.p;
   for (const ReinsertionRound& round : r.rounds) {
-    EXPECT_LE(round.moves, round.proposed) << round.round;
+    if (!round.fell_back) EXPECT_LE(round.moves, round.proposed) << round.round;
+    EXPECT_GE(round.batches, 1u) << round.round;
     EXPECT_LE(round.objective.p, p) << round.round;
     p = round.objective.p;
     batches += !round.fell_back && round.moves > 1;
@@ -229,8 +230,10 @@ TEST(BatchedReinsertion, MovesThatShareANodeAreNotBatched) {
   ASSERT_EQ(validate(in, t), std::vector<std::string>{});
   ReinsertionOptions o = batched(0.5, 1);
   o.batch = 1;  // every movable node in the one round
+  o.batch_passes = 1;
   const ReinsertionResult r = optimize_reinsertion(in, t, o);
   ASSERT_EQ(r.rounds.size(), 1u);
+  EXPECT_EQ(r.rounds[0].batches, 1u);
   EXPECT_EQ(r.rounds[0].proposed, 4u);
   EXPECT_EQ(r.rounds[0].moves, 1u);
   EXPECT_FALSE(r.rounds[0].fell_back);
@@ -247,15 +250,18 @@ TEST(BatchedReinsertion, MovesThatShareANodeAreNotBatched) {
     }
   EXPECT_LT(best, exact_p(in, t, 0.5));
   EXPECT_TRUE(near(exact_p(r.bvh, t, 0.5), best)) << exact_p(r.bvh, t, 0.5) << " " << best;
-  // Sequentially the second move sees the first one's tree and makes the balanced tree of the
-  // two spatial pairs, which one move cannot reach.
-  const ReinsertionResult seq = optimize_reinsertion(in, t, [&] {
-    ReinsertionOptions s = o;
-    s.schedule = OptSchedule::sequential;
-    return s;
-  }());
-  EXPECT_GT(seq.rounds[0].moves, 1u);
-  EXPECT_LT(exact_p(seq.bvh, t, 0.5), best);
+  // The blocked nodes are searched again on the changed tree: a second batch (as a second
+  // sequential move) goes beyond what one move reaches.
+  for (const OptSchedule schedule : {OptSchedule::batched, OptSchedule::sequential}) {
+    ReinsertionOptions again = o;
+    again.batch_passes = 0;
+    again.schedule = schedule;
+    const ReinsertionResult more = optimize_reinsertion(in, t, again);
+    EXPECT_GT(more.rounds[0].moves, 1u);
+    EXPECT_LT(exact_p(more.bvh, t, 0.5), best);
+    EXPECT_EQ(validate(more.bvh, t), std::vector<std::string>{});
+    if (schedule == OptSchedule::batched) EXPECT_GT(more.rounds[0].batches, 1u);
+  }
 }
 
 TEST(Reinsertion, OptSuffixBuildsAndOptimises) {

@@ -33,6 +33,10 @@ struct ReinsertionOptions {
   int iterations = 8;  // rounds at most
   int candidates = 4;  // positions of least SAH whose exact p is compared (alpha > 0)
   OptSchedule schedule = OptSchedule::sequential;
+  // Batched: batches per round at most. After a batch, the nodes whose moves conflicted with
+  // better ones are searched again on the changed tree and batched again; 0: until none is left,
+  // 1: the single batch of Meister and Bittner.
+  int batch_passes = 0;
   // A round removes and reinserts a slice of this share of the nodes, ranked by their terms of p,
   // the costliest first. A round that gains less than min_gain of p moves on to the next slice;
   // after the last slice the optimiser stops.
@@ -59,10 +63,10 @@ struct ReinsertionRound {
   // With measured_cost: the round's tree's measured cost, and whether the round was kept.
   double measured = NAN;
   bool accepted = true;
-  // Batched: the proposals that gained, of which the batch made those that locked no node a
-  // better one had locked and were still valid; fell_back: the batch did not lower p, so it was
-  // undone and the round made move by move (`moves` are then those).
-  std::size_t proposed = 0;
+  // Batched: the batches made, the proposals that gained in them (of which a batch makes those
+  // that lock no node a better one locked and are still valid), and fell_back: a batch did not
+  // lower p, so it was undone and its nodes moved one by one (among the `moves`).
+  std::size_t batches = 0, proposed = 0;
   bool fell_back = false;
 };
 

@@ -225,6 +225,7 @@ class Reinserter {
   bool still_valid(const Proposal& pr) const;
   void journal(const Proposal& pr, std::vector<Saved>& saved, std::vector<bool>& seen) const;
   void refresh(const std::vector<Saved>& saved);
+  void restore(const std::vector<Saved>& saved);
   void resum();
 
   double p_scale_sah() const { return root_area_ > 0 ? (1 - o_.alpha) / root_area_ : 0.0; }
@@ -582,6 +583,17 @@ void Reinserter::refresh(const std::vector<Saved>& saved) {
   }
 }
 
+void Reinserter::restore(const std::vector<Saved>& saved) {
+  for (const Saved& v : saved) {
+    t_.box[v.node] = v.box;
+    t_.child[v.node] = v.child;
+    t_.parent[v.node] = v.parent;
+    own_[v.node] = v.own;
+    in_box_[v.node] = v.in_box;
+    term_[v.node] = v.term;
+  }
+}
+
 // One batch: the proposals of `nodes` on the tree as it is, then the independent ones made. The
 // nodes whose gaining proposal a better one blocked, or an earlier move of the batch made invalid,
 // are returned to be searched again on the changed tree. A batch that does not lower p is undone
@@ -618,14 +630,7 @@ std::vector<std::uint32_t> Reinserter::batch(std::span<const std::uint32_t> node
     log.moves += moves;
     return again;
   }
-  for (const Saved& v : saved) {
-    t_.box[v.node] = v.box;
-    t_.child[v.node] = v.child;
-    t_.parent[v.node] = v.parent;
-    own_[v.node] = v.own;
-    in_box_[v.node] = v.in_box;
-    term_[v.node] = v.term;
-  }
+  restore(saved);
   t_.root = root;
   sah_sum_ = sah_sum;
   epo_sum_ = epo_sum;

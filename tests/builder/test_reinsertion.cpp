@@ -172,6 +172,33 @@ TEST(BatchedReinsertion, BatchesImproveTheMedianTree) {
   EXPECT_LT(exact_p(r.bvh, t, 0.5), 1.05 * exact_p(seq.bvh, t, 0.5));
 }
 
+// A batch whose moves lose together is undone (its saved nodes written back) and its nodes are
+// moved sequentially. On the inputs where that happens p never rises from round to round and the
+// bookkeeping after the undoing is the exact SAH and EPO of the tree returned.
+TEST(BatchedReinsertion, ALosingBatchIsUndone) {
+  std::size_t fell_back = 0;
+  for (const std::string kind : {"room", "foliage"}) {
+    const auto t = make_builtin({kind, 3000, 1});
+    for (const std::string builder : {"median", "epo"}) {
+      const Bvh in = build(t, builder, {});
+      for (double alpha : {0.0, 0.5}) {
+        const ReinsertionResult r = optimize_reinsertion(in, t, batched(alpha, 10));
+        const std::string what = kind + " " + builder + " " + std::to_string(alpha);
+        double p = r.input.p;
+        for (const ReinsertionRound& round : r.rounds) {
+          EXPECT_LE(round.objective.p, p * (1 + 1e-9)) << what << " " << round.round;
+          p = round.objective.p;
+          fell_back += round.fell_back;
+        }
+        EXPECT_EQ(validate(r.bvh, t), std::vector<std::string>{}) << what;
+        EXPECT_TRUE(near(r.tracked.sah, sah(r.bvh, {}))) << what;
+        if (alpha > 0) EXPECT_TRUE(near(r.tracked.epo, epo(r.bvh, t).epo)) << what;
+      }
+    }
+  }
+  EXPECT_GT(fell_back, 0u);
+}
+
 TEST(BatchedReinsertion, SameTreeForAnyThreadCount) {
   const auto t = scene("room", 6000);
   const Bvh in = build(t, "sbvh", {});

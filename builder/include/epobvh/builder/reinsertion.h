@@ -11,7 +11,8 @@
 // The moves are made one after another in a fixed order (OptSchedule::sequential), or in batches
 // (OptSchedule::batched, Meister and Bittner 2018): every node of a round is given its best move
 // on the same tree, in parallel, and the moves that rewire disjoint nodes are made together, the
-// best first; a batch that does not lower p is undone and made sequentially. Either way the tree
+// best first; the blocked ones are searched again on the changed tree, in further batches. A
+// batch that does not lower p is undone and its nodes moved sequentially. Either way the tree
 // is the same for any thread count, unless a time limit stops the run (then it depends on the
 // machine's speed).
 

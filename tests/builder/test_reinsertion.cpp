@@ -125,7 +125,9 @@ TEST(BatchedReinsertion, ValidAndNeverWorseOnEveryInput) {
         EXPECT_EQ(r.bvh.refs.size(), in.refs.size()) << what;
         EXPECT_LE(exact_p(r.bvh, t, alpha), exact_p(in, t, alpha) * (1 + 1e-12)) << what;
         EXPECT_TRUE(near(r.output.sah, sah(r.bvh, {}))) << what;
-        if (alpha > 0) EXPECT_TRUE(near(r.output.epo, epo(r.bvh, t).epo)) << what;
+        if (alpha > 0) {
+          EXPECT_TRUE(near(r.output.epo, epo(r.bvh, t).epo)) << what;
+        }
       }
     }
   }
@@ -161,7 +163,9 @@ TEST(BatchedReinsertion, BatchesImproveTheMedianTree) {
   std::size_t batches = 0;
   double p = r.input.p;
   for (const ReinsertionRound& round : r.rounds) {
-    if (!round.fell_back) EXPECT_LE(round.moves, round.proposed) << round.round;
+    if (!round.fell_back) {
+      EXPECT_LE(round.moves, round.proposed) << round.round;
+    }
     EXPECT_GE(round.batches, 1u) << round.round;
     EXPECT_LE(round.objective.p, p) << round.round;
     p = round.objective.p;
@@ -192,7 +196,9 @@ TEST(BatchedReinsertion, ALosingBatchIsUndone) {
         }
         EXPECT_EQ(validate(r.bvh, t), std::vector<std::string>{}) << what;
         EXPECT_TRUE(near(r.tracked.sah, sah(r.bvh, {}))) << what;
-        if (alpha > 0) EXPECT_TRUE(near(r.tracked.epo, epo(r.bvh, t).epo)) << what;
+        if (alpha > 0) {
+          EXPECT_TRUE(near(r.tracked.epo, epo(r.bvh, t).epo)) << what;
+        }
       }
     }
   }
@@ -287,7 +293,9 @@ TEST(BatchedReinsertion, MovesThatShareANodeAreNotBatched) {
     EXPECT_GT(more.rounds[0].moves, 1u);
     EXPECT_LT(exact_p(more.bvh, t, 0.5), best);
     EXPECT_EQ(validate(more.bvh, t), std::vector<std::string>{});
-    if (schedule == OptSchedule::batched) EXPECT_GT(more.rounds[0].batches, 1u);
+    if (schedule == OptSchedule::batched) {
+      EXPECT_GT(more.rounds[0].batches, 1u);
+    }
   }
 }
 

@@ -92,7 +92,7 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"opt_alpha", num(d.opt_alpha)},
       {"opt_iterations", std::to_string(d.opt_iterations)},
       {"opt_candidates", std::to_string(d.opt_candidates)},
-      {"opt_schedule", "batched"},
+      {"opt_schedule", "sequential"},
       {"width", std::to_string(d.width)},
       {"wide_max_leaf", std::to_string(d.wide_max_leaf)},
       {"threads", std::to_string(d.threads)},

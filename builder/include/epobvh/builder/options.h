@@ -56,7 +56,7 @@ struct BuildOptions {
   double opt_alpha = 0.5;
   int opt_iterations = 8;
   int opt_candidates = 4;
-  OptSchedule opt_schedule = OptSchedule::batched;
+  OptSchedule opt_schedule = OptSchedule::sequential;
   // The tree's width: 2, the binary tree; 4 or 8, the binary tree collapsed into a BVH4 or BVH8
   // (builder/collapse.h) whose leaves merge binary leaves up to wide_max_leaf references.
   int width = 2;

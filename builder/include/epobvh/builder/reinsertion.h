@@ -33,7 +33,7 @@ struct ReinsertionOptions {
   double alpha = 0.5;  // 0: the SAH alone, with no EPO work at all
   int iterations = 8;  // rounds at most
   int candidates = 4;  // positions of least SAH whose exact p is compared (alpha > 0)
-  OptSchedule schedule = OptSchedule::batched;
+  OptSchedule schedule = OptSchedule::sequential;
   // Batched: batches per round at most. After a batch, the nodes whose moves conflicted with
   // better ones are searched again on the changed tree and batched again; 0: until none is left,
   // 1: the single batch of Meister and Bittner.

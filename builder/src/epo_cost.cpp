@@ -308,11 +308,11 @@ EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector
   else
     parallel_chunks(cand.size(), kChunk,
                     [&](std::size_t b, std::size_t e) { parts[b / kChunk] = scan(b, e); });
-  std::size_t total = 0;
-  for (const ForeignPart& p : parts) total += p.list.size();
   if (chunks == 1) {
     s.foreign = std::move(parts[0].list);
   } else {
+    std::size_t total = 0;
+    for (const ForeignPart& p : parts) total += p.list.size();
     s.foreign.reserve(total);
     for (const ForeignPart& p : parts)
       s.foreign.insert(s.foreign.end(), p.list.begin(), p.list.end());

@@ -99,18 +99,23 @@ TEST(Reinsertion, SahOnlyWithAlphaZero) {
   EXPECT_TRUE(near(r.tracked.sah, sah(r.bvh, {})));
 }
 
+// Both schedules: the batched one's proposals are searched in parallel.
 TEST(Reinsertion, SameTreeForAnyThreadCount) {
   const auto t = scene("room", 6000);
   const Bvh in = build(t, "sbvh", {});
-  for (double alpha : {0.0, 0.5}) {
-    Bvh one;
-    {
-      ThreadLimit limit(1);
-      one = optimize_reinsertion(in, t, options(alpha, 2)).bvh;
+  for (const OptSchedule schedule : {OptSchedule::sequential, OptSchedule::batched})
+    for (double alpha : {0.0, 0.5}) {
+      const ReinsertionOptions o = options(alpha, 3, schedule);
+      Bvh one;
+      {
+        ThreadLimit limit(1);
+        one = optimize_reinsertion(in, t, o).bvh;
+      }
+      ThreadLimit limit(2);
+      const Bvh two = optimize_reinsertion(in, t, o).bvh;
+      EXPECT_FALSE(one == in) << alpha;
+      EXPECT_TRUE(one == two) << alpha;
     }
-    ThreadLimit limit(2);
-    EXPECT_TRUE(one == optimize_reinsertion(in, t, options(alpha, 2)).bvh) << alpha;
-  }
 }
 
 TEST(BatchedReinsertion, ValidAndNeverWorseOnEveryInput) {
@@ -203,22 +208,6 @@ TEST(BatchedReinsertion, ALosingBatchIsUndone) {
     }
   }
   EXPECT_GT(fell_back, 0u);
-}
-
-TEST(BatchedReinsertion, SameTreeForAnyThreadCount) {
-  const auto t = scene("room", 6000);
-  const Bvh in = build(t, "sbvh", {});
-  for (double alpha : {0.0, 0.5}) {
-    Bvh one;
-    {
-      ThreadLimit limit(1);
-      one = optimize_reinsertion(in, t, batched(alpha, 3)).bvh;
-    }
-    ThreadLimit limit(2);
-    const Bvh two = optimize_reinsertion(in, t, batched(alpha, 3)).bvh;
-    EXPECT_FALSE(one == in) << alpha;
-    EXPECT_TRUE(one == two) << alpha;
-  }
 }
 
 // A tree of single-triangle leaves: leaf i references triangle i.

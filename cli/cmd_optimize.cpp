@@ -103,44 +103,36 @@ void add_optimize_command(CLI::App& app) {
   add_input_file(*cmd, "--bvh", args->bvh, "the .bvh file to optimise, built for SCENE");
   output_path(*cmd,
               cmd->add_option("-o,--output", args->out, "the .bvh file to write")->required());
-  static const BuildOption alpha{.key = "alpha", .kind = OptionKind::number, .range = {0, 1}};
-  static const BuildOption iterations{
-      .key = "iterations", .kind = OptionKind::integer, .range = {1, 1e6}};
-  static const BuildOption candidates{
-      .key = "candidates", .kind = OptionKind::integer, .range = {1, 1024}};
+  // The table's reinsertion rows under the command's own names (--iterations for
+  // --opt-iterations): one range, one setter and one default for both spellings.
+  const auto renamed = [](std::string_view table_key, std::string_view key) {
+    BuildOption r = *find_build_option(table_key);
+    r.key = key;
+    return r;
+  };
+  static const BuildOption alpha = renamed("opt_alpha", "alpha"),
+                           iterations = renamed("opt_iterations", "iterations"),
+                           candidates = renamed("opt_candidates", "candidates"),
+                           schedule = renamed("opt_schedule", "schedule");
   static const BuildOption time_limit{
       .key = "time_limit", .kind = OptionKind::number, .range = {.min = 0, .above_min = true}};
-  CLI::Option* given_alpha = add_checked_option(
-      *cmd, alpha, [a = args.get()](const OptionValue& v) { a->build.opt_alpha = to_number(v); },
-      "the predictor's alpha to optimise (default: --opt-alpha's, docs/cli.md)");
+  const auto add_row = [&](const BuildOption& row, const std::string& help) {
+    return add_checked_option(
+        *cmd, row, [a = args.get(), &row](const OptionValue& v) { row.set(a->build, v); }, help);
+  };
+  CLI::Option* given_alpha =
+      add_row(alpha, "the predictor's alpha to optimise (default: --opt-alpha's, docs/cli.md)");
   input_path(*cmd, cmd->add_option("--alpha-from", args->alpha_from,
                                    "take alpha from a `fit --json` file: the scene's diffuse fit")
                        ->check(CLI::ExistingFile)
                        ->excludes(given_alpha));
-  add_checked_option(
-      *cmd, iterations,
-      [a = args.get()](const OptionValue& v) { a->build.opt_iterations = int(to_number(v)); },
-      "at most this many rounds")
-      ->default_str(fmt::format("{}", BuildOptions{}.opt_iterations));
-  add_checked_option(
-      *cmd, candidates,
-      [a = args.get()](const OptionValue& v) { a->build.opt_candidates = int(to_number(v)); },
-      "positions per move whose exact p is compared")
-      ->default_str(fmt::format("{}", BuildOptions{}.opt_candidates));
-  // The table's opt_schedule row under the command's own name, as --iterations and --candidates.
-  static const BuildOption schedule = [] {
-    BuildOption r = *find_build_option("opt_schedule");
-    r.key = "schedule";
-    return r;
-  }();
-  add_checked_option(
-      *cmd, schedule,
-      [a = args.get()](const OptionValue& v) {
-        find_build_option("opt_schedule")->set(a->build, v);
-      },
-      "how the moves are made: sequential, or batched (each round's best moves searched in "
-      "parallel, the non-conflicting ones made together)")
-      ->default_str(find_build_option("opt_schedule")->text(BuildOptions{}));
+  add_row(iterations, "at most this many rounds")->default_str(iterations.text(BuildOptions{}));
+  add_row(candidates, "positions per move whose exact p is compared")
+      ->default_str(candidates.text(BuildOptions{}));
+  add_row(schedule,
+          "how the moves are made: sequential, or batched (each round's best moves searched in "
+          "parallel, the non-conflicting ones made together)")
+      ->default_str(schedule.text(BuildOptions{}));
   add_checked_option(
       *cmd, time_limit, [a = args.get()](const OptionValue& v) { a->time_limit = to_number(v); },
       "stop after this many seconds (the tree then depends on the machine's speed)");

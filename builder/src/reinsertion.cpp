@@ -177,6 +177,8 @@ class Reinserter {
 
  private:
   double c_n(std::uint32_t n) const { return t_.leaf(n) ? o_.cost.c_i * t_.count[n] : o_.cost.c_t; }
+  // C_n (Area(S ∩ B_n) - Area(Q(n) ∩ B_n)) from the node's current sums.
+  double term(std::uint32_t n) const { return c_n(n) * (in_box_[n] - own_[n]); }
   double area(std::uint32_t n) const { return double(t_.box[n].area()); }
   // The tree as if sc.x were removed.
   const Boxf& box(std::uint32_t n, const Scratch& sc) const {
@@ -273,7 +275,7 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
       for (std::size_t i = b; i < e; ++i)
         if (!(t_.box[i] == bvh.nodes[i].bounds)) in_box_[i] = index_->area_in(t_.box[i]);
     });
-    for (std::uint32_t i : order) term_[i] = c_n(i) * (in_box_[i] - own_[i]);
+    for (std::uint32_t i : order) term_[i] = term(i);
   }
   resum();
   root_area_ = area(t_.root);
@@ -489,9 +491,9 @@ void Reinserter::attach(std::uint32_t x, std::uint32_t target) {
 void Reinserter::apply(const std::vector<Change>& changes) {
   for (const Change& c : changes) {
     in_box_[c.node] = c.in_box;
-    const double term = c_n(c.node) * (c.in_box - own_[c.node]);
-    epo_sum_ += term - term_[c.node];
-    term_[c.node] = term;
+    const double t = term(c.node);
+    epo_sum_ += t - term_[c.node];
+    term_[c.node] = t;
   }
 }
 
@@ -577,7 +579,7 @@ void Reinserter::refresh(const std::vector<Saved>& saved) {
       for (std::size_t i = b; i < e; ++i) in_box_[changed[i]] = index_->area_in(t_.box[changed[i]]);
     });
     for (const Saved& v : saved) {
-      term_[v.node] = c_n(v.node) * (in_box_[v.node] - own_[v.node]);
+      term_[v.node] = term(v.node);
       epo_sum_ += term_[v.node] - v.term;
     }
   }

@@ -33,7 +33,6 @@ struct LeafLimits {
 };
 
 // An observer that notes nothing (of a node under any cost, handoffs included).
-template <typename State>
 struct NoObserver {
   struct Record {};
   template <typename AnyState>
@@ -53,7 +52,7 @@ concept HandsOff = requires(const C& c, const S& s, const NodeInfo& n) {
   s.template rebind<typename C::Handoff>();
 };
 
-template <SplitCost C, typename S, typename Observer = NoObserver<typename C::State>>
+template <SplitCost C, typename S, typename Observer = NoObserver>
 requires SplitSearch<S, C>
 class TopDown;
 

@@ -88,6 +88,7 @@ EpoCost make_cost(const std::vector<Triangle>& triangles, const std::vector<doub
   cost.depth_weight = uses_depth_weight(o);
   cost.max_leaf = o.max_leaf;
   cost.min_refs = std::size_t(resolved_epo_min_refs(o));
+  if (!o.spatial_splits && o.epo_max_refs > 0) cost.large_refs = std::size_t(o.epo_max_refs);
   cost.bins = o.bins;
   cost.unique_refs = unique;
   cost.triangles = &triangles;

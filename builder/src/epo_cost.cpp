@@ -91,19 +91,19 @@ bool may_have_area(const Boxf& tb, const Boxf& b) {
 
 // A chunk of a foreign list: its triangles and their histograms.
 struct ForeignPart {
-  std::vector<ForeignTriangle> list;
+  ForeignChunk list;
   Slabs3 slabs;
 };
 
 }  // namespace
 
 int EpoCost::slabs_for(std::size_t n) const {
-  return alpha > 0 && n >= min_refs ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
+  return scores_epo(n) ? std::min(bins_for(bins, n), kMaxSlabs) : 0;
 }
 
 EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins) const {
   EpoContext ctx;
-  if (!(alpha > 0) || node.size() < min_refs) return ctx;
+  if (!scores_epo(node.size())) return ctx;
   ctx.h = std::min(node_bins, kMaxSlabs);
   grids(node.bounds, ctx.h, ctx.grid);
   if (s.h == ctx.h) {  // handed down on this node's grid
@@ -112,9 +112,10 @@ EpoContext EpoCost::context(const NodeInfo& node, const State& s, int node_bins)
   }
   ctx.foreign.area = s.foreign_area;
   const Boxd box(node.bounds);
-  for (const ForeignTriangle& f : s.foreign)
+  s.foreign.for_each([&](const ForeignTriangle& f) {
     polygon_slabs3(clip((*triangles)[f.tri], box), f.area, Boxd(f.piece), ctx.grid,
                    [&](int k, int i, double a) { ctx.foreign.v[std::size_t(k * ctx.h + i)] += a; });
+  });
   return ctx;
 }
 
@@ -192,64 +193,101 @@ struct Candidate {
   Boxf piece;   // empty: not known
 };
 
-std::vector<Candidate> foreign_candidates(const std::vector<double>& areas, const EpoState& parent,
-                                          const NodeInfo& child, const NodeInfo& sibling,
-                                          bool unique) {
-  std::vector<Candidate> cand;
-  cand.reserve(parent.foreign.size() + sibling.size());
-  for (const ForeignTriangle& f : parent.foreign)
-    if (f.piece.overlaps(child.bounds)) cand.push_back({f.tri, f.whole, f.area, f.piece});
-  if (unique) {
-    // A reference's box is its triangle's.
-    for (const Reference& r : sibling.refs)
-      if (r.bounds.overlaps(child.bounds)) cand.push_back({r.tri, true, areas[r.tri], r.bounds});
-    return cand;
-  }
-  // In reference order, as in the unique case, so that a tree without duplicated references is
-  // the same bits either way. A piece's box may not hold all of the triangle that reaches into the
-  // child's box, so the whole triangle is the candidate, once.
-  std::uint32_t mine = 0;
-  std::uint32_t* mark = fresh_marks(areas.size(), mine);
-  const std::uint32_t taken = mine + 1;
-  for (const Reference& r : child.refs) mark[r.tri] = mine;
-  for (const Reference& r : sibling.refs) {
-    if (mark[r.tri] == mine || mark[r.tri] == taken) continue;
-    mark[r.tri] = taken;
-    cand.push_back({r.tri, false, 0.0, Boxf{}});
-  }
-  return cand;
-}
-
-}  // namespace
-
-namespace {
-
-// Adds a piece of known area that lies in the child's box to its foreign list, if that needs no
-// clipping: where the piece lies in one slab on every axis, or is a whole triangle. Returns false
-// where the piece must be clipped.
-bool add_contained(const Triangle* triangles, const Candidate& c, int h, const SlabGrid* grid,
-                   ForeignPart& out) {
-  auto add = [&](int k, int j, double x) { out.slabs.v[std::size_t(k * h + j)] += x; };
-  int s0[3], single = 0;
-  bool one[3];
-  for (int k = 0; k < 3 && h > 0; ++k) {
-    s0[k] = grid[k].slab(c.piece.lo[k]);
-    one[k] = s0[k] == grid[k].slab(c.piece.hi[k]);
-    single += one[k];
-  }
-  if (h > 0 && single < 3 && !c.whole) return false;
-  out.list.push_back({c.tri, c.whole, c.area, c.piece});
-  if (h == 0) return true;
-  const Triangle& t = triangles[c.tri];
-  for (int k = 0; k < 3; ++k) {
-    if (one[k]) {
-      add(k, s0[k], c.area);
-      continue;
+// The candidates of a child's foreign list, in order: the parent's foreign pieces that reach into
+// the child's box, then the sibling's triangles outside Q(child) that may (for object splits the
+// sides share no triangle; spatial splits put straddling triangles on both). Indexed by position
+// in the parent's list and then in the sibling's, so that fixed ranges of it can be scanned in
+// parallel without gathering the candidates first.
+class Candidates {
+ public:
+  Candidates(const std::vector<double>& areas, const EpoState& parent, const NodeInfo& child,
+             const NodeInfo& sibling, bool unique)
+      : areas_(areas),
+        parent_(parent.foreign),
+        child_(child.bounds),
+        sibling_(sibling),
+        unique_(unique) {
+    std::size_t n = 0;
+    for (const auto& c : parent_.chunks) {
+      start_.push_back(n);
+      n += c.size();
     }
-    triangle_slabs(t.v0[k], t.v1[k], t.v2[k], c.area, grid[k],
-                   [&](int s, double a) { add(k, s, a); });
+    start_.push_back(n);
+    if (!unique) shared_out(child);
   }
-  return true;
+
+  std::size_t size() const {
+    return start_.back() + (unique_ ? sibling_.size() : sibling_tris_.size());
+  }
+
+  // f(candidate) for the candidates of positions [b, e).
+  template <typename F>
+  void scan(std::size_t b, std::size_t e, F&& f) const {
+    const std::size_t parts = parent_.chunks.size();
+    std::size_t c =
+        std::size_t(std::upper_bound(start_.begin(), start_.end(), b) - start_.begin()) - 1;
+    for (std::size_t i = b; i < e && c < parts; ++c)
+      for (const std::size_t end = std::min(e, start_[c + 1]); i < end; ++i) {
+        const ForeignTriangle& t = parent_.chunks[c][i - start_[c]];
+        if (t.piece.overlaps(child_)) f(Candidate{t.tri, t.whole, t.area, t.piece});
+      }
+    const std::size_t base = start_.back();
+    for (std::size_t i = std::max(b, base); i < e; ++i) {
+      if (!unique_) {
+        f(Candidate{sibling_tris_[i - base], false, 0.0, Boxf{}});
+        continue;
+      }
+      const Reference& r = sibling_.refs[i - base];  // a reference's box is its triangle's
+      if (r.bounds.overlaps(child_)) f(Candidate{r.tri, true, areas_[r.tri], r.bounds});
+    }
+  }
+
+ private:
+  // The sibling's triangles outside Q(child), each once, in reference order (as in the unique
+  // case, so that a tree without duplicated references is the same bits either way). A piece's box
+  // may not hold all of the triangle that reaches into the child's box, so the whole triangle is
+  // the candidate.
+  void shared_out(const NodeInfo& child) {
+    std::uint32_t mine = 0;
+    std::uint32_t* mark = fresh_marks(areas_.size(), mine);
+    const std::uint32_t taken = mine + 1;
+    for (const Reference& r : child.refs) mark[r.tri] = mine;
+    for (const Reference& r : sibling_.refs) {
+      if (mark[r.tri] == mine || mark[r.tri] == taken) continue;
+      mark[r.tri] = taken;
+      sibling_tris_.push_back(r.tri);
+    }
+  }
+
+  const std::vector<double>& areas_;
+  const ForeignList& parent_;
+  Boxf child_;
+  const NodeInfo& sibling_;
+  bool unique_;
+  std::vector<std::size_t> start_;  // of the parent's chunks, and then of the sibling's part
+  std::vector<std::uint32_t> sibling_tris_;
+};
+
+// Adds a piece of known area that lies in the child's box to its foreign list, without clipping
+// it again: a whole triangle's histograms are exact, a clipped piece's are spread evenly over its
+// box on the axes where it spans slabs (a clip per piece and child cost more than the estimate
+// gained from it).
+void add_contained(const Triangle* triangles, const Candidate& c, int h, const SlabGrid* grid,
+                   ForeignPart& out) {
+  out.list.push_back({c.tri, c.whole, c.area, c.piece});
+  for (int k = 0; k < 3 && h > 0; ++k) {
+    auto add = [&](int s, double a) { out.slabs.v[std::size_t(k * h + s)] += a; };
+    const double lo = c.piece.lo[k], hi = c.piece.hi[k];
+    const int s0 = grid[k].slab(lo);
+    if (s0 == grid[k].slab(hi)) {
+      add(s0, c.area);
+    } else if (c.whole) {
+      const Triangle& t = triangles[c.tri];
+      triangle_slabs(t.v0[k], t.v1[k], t.v2[k], c.area, grid[k], add);
+    } else {
+      interval_slabs(lo, hi, c.area, grid[k], add);
+    }
+  }
 }
 
 // Adds the piece of triangle t (candidate c) inside the child's box to the foreign list, clipping
@@ -279,9 +317,7 @@ void add_clipped(const Triangle& t, double t_area, const Candidate& c, const Box
 EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector<double>& areas,
                        const EpoState& parent, const NodeInfo& child, const NodeInfo& sibling,
                        bool unique, int h) {
-  // Candidates: the parent's foreign triangles, then the sibling's outside Q(child) (for object
-  // splits the sides share no triangle; spatial splits put straddling triangles on both).
-  const std::vector<Candidate> cand = foreign_candidates(areas, parent, child, sibling, unique);
+  const Candidates cand(areas, parent, child, sibling, unique);
   EpoState s;
   s.h = h;
   SlabGrid grid[3];
@@ -289,44 +325,38 @@ EpoState child_foreign(const std::vector<Triangle>& triangles, const std::vector
   auto scan = [&](std::size_t b, std::size_t e) {
     ForeignPart out;
     out.list.reserve(e - b);
-    for (std::size_t i = b; i < e; ++i) {
-      const Candidate& c = cand[i];
-      const bool inside = !c.piece.empty() && c.area > 0 && child.bounds.contains(c.piece);
-      if (!inside || !add_contained(triangles.data(), c, h, grid, out))
+    cand.scan(b, e, [&](const Candidate& c) {
+      if (!c.piece.empty() && c.area > 0 && child.bounds.contains(c.piece))
+        add_contained(triangles.data(), c, h, grid, out);
+      else
         add_clipped(triangles[c.tri], areas[c.tri], c, child.bounds, h, grid, out);
-    }
+    });
     return out;
   };
-  // Chunks scanned in parallel, then joined in chunk order into a list allocated once: growing
-  // one list chunk by chunk reallocated it, and faulting in the fresh pages of each copy cost
-  // more than the copies.
-  constexpr std::size_t kChunk = 4096;
-  const std::size_t chunks = (cand.size() + kChunk - 1) / kChunk;
-  std::vector<ForeignPart> parts(chunks);
-  if (chunks == 1)
-    parts[0] = scan(0, cand.size());
+  // Fixed ranges of the candidates, scanned in parallel; each range's part of the list becomes a
+  // chunk of the child's.
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t n = cand.size(), ranges = (n + kChunk - 1) / kChunk;
+  std::vector<ForeignPart> parts(ranges);
+  if (ranges == 1)
+    parts[0] = scan(0, n);
   else
-    parallel_chunks(cand.size(), kChunk,
+    parallel_chunks(n, kChunk,
                     [&](std::size_t b, std::size_t e) { parts[b / kChunk] = scan(b, e); });
-  if (chunks == 1) {
-    s.foreign = std::move(parts[0].list);
-  } else {
-    std::size_t total = 0;
-    for (const ForeignPart& p : parts) total += p.list.size();
-    s.foreign.reserve(total);
-    for (const ForeignPart& p : parts)
-      s.foreign.insert(s.foreign.end(), p.list.begin(), p.list.end());
-  }
-  for (const ForeignPart& p : parts)
+  for (ForeignPart& p : parts) {
     for (std::size_t i = 0; i < s.foreign_slabs.v.size(); ++i) s.foreign_slabs.v[i] += p.slabs.v[i];
-  for (const ForeignTriangle& f : s.foreign) s.foreign_area += f.area;
+    for (const ForeignTriangle& f : p.list) s.foreign_area += f.area;
+    if (!p.list.empty()) s.foreign.chunks.push_back(std::move(p.list));
+  }
   s.foreign_slabs.area = s.foreign_area;
   return s;
 }
 
 std::pair<EpoState, EpoState> EpoCost::child_states(
-    const NodeInfo&, const State& s, const Children& c,
-    const std::optional<std::pair<Note, Note>>& notes) const {
+    const NodeInfo& node, const State& s, const Children& c,
+    const std::optional<std::pair<Note, Note>>& scored) const {
+  // A node scored by the SAH term alone estimated no overlap for its children.
+  const auto& notes = scores_epo(node.size()) ? scored : std::nullopt;
   auto state = [&](const NodeInfo& child, const NodeInfo& sibling, const Note* note) {
     EpoState x;
     if (child.size() >= min_refs)

@@ -137,6 +137,9 @@ bool spatial(std::string_view builder, const BuildOptions& o) {
 bool epo_cost(std::string_view builder, const BuildOptions& o) {
   return split_builder_name(builder).base != "lookahead" || o.lookahead_epo;
 }
+bool object_epo(std::string_view builder, const BuildOptions& o) {
+  return epo_cost(builder, o) && !o.spatial_splits;
+}
 bool presplitting(std::string_view builder, const BuildOptions& o) {
   return epo_cost(builder, o) && o.presplit_budget > 0;
 }
@@ -223,6 +226,10 @@ std::vector<BuildOption> rows() {
            integer("epo_min_refs", &O::epo_min_refs, {1, 1e9, false, "auto"}, epo,
                    "nodes of fewer references are split by the SAH alone, without EPO estimate; "
                    "auto: 32 with object splits, 16 with spatial splits")),
+      when(object_epo,
+           integer("epo_max_refs", &O::epo_max_refs, {1, 1e9, false, "no limit"}, epo,
+                   "with object splits, nodes of at least this many references are split by "
+                   "the SAH alone too")),
       integer("lookahead_depth", &O::lookahead_depth, {1, 8}, lookahead,
               "levels of the temporary subtrees a candidate split is scored on (1: the greedy "
               "split)"),
@@ -485,8 +492,10 @@ namespace {
 // What makes a `matters` predicate true, for the message about an option that has no effect.
 std::string_view condition(const BuildOption& row, std::string_view builder,
                            const BuildOptions& o) {
-  if ((row.matters == epo_cost || row.matters == presplitting) && !epo_cost(builder, o))
+  if ((row.matters == epo_cost || row.matters == presplitting || row.matters == object_epo) &&
+      !epo_cost(builder, o))
     return "--lookahead-cost epo";
+  if (row.matters == object_epo) return "object splits (it is for trees without --spatial-splits)";
   if (row.matters == spatial) return "spatial splits (--spatial-splits, or the sbvh builder)";
   if (row.matters == presplitting) return "a pre-split budget (--presplit-budget > 0)";
   if (row.matters == scoring_epo) return "EPO in the optimised objective (--opt-alpha > 0)";

@@ -96,6 +96,7 @@ def build(
     presplit_priority: str = ...,
     epo_weight: str = ...,
     epo_min_refs: int = ...,
+    epo_max_refs: int = ...,
     lookahead_depth: int = ...,
     lookahead_candidates: int = ...,
     lookahead_cost: str = ...,

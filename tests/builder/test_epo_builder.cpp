@@ -114,7 +114,9 @@ TEST(EpoBuilder, SpatialPriceRationsTheReferences) {
   o.epo_depth_weight = true;  // the object-split defaults
   o.epo_min_refs = resolved_epo_min_refs(epo_options(0.5));
   o.spatial_price = 1e6;
-  EXPECT_TRUE(build(t, "epo", o) == build(t, "epo", epo_options(0.5)));
+  BuildOptions object = epo_options(0.5);
+  object.epo_max_refs = 0;  // spatial splits score every node from epo_min_refs up
+  EXPECT_TRUE(build(t, "epo", o) == build(t, "epo", object));
   std::size_t last = t.size();
   for (double price : {100.0, 10.0, 1.0, 0.0}) {
     o.spatial_price = price;
@@ -234,14 +236,21 @@ TEST(EpoPresplit, CutsTheSpanningTriangleAndLowersEpo) {
 
 // The foreign lists make each node's overlap exact: per node and summed, against the EPO walk of
 // metrics/epo.h, which shares no code with the builder beyond the clipping kernel. With
-// epo_min_refs 1 every node has its list.
+// epo_min_refs 1 every node has its list; the nodes of epo_max_refs and more keep theirs without
+// histograms.
 TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
   BuildOptions every = epo_options(0.5);
   every.epo_min_refs = 1;
+  every.epo_max_refs = 0;
   BuildOptions presplit = every;
   presplit.presplit_budget = 0.3;  // pieces that meet in a leaf are merged after the build
-  for (const auto& [kind, o] :
-       {std::pair{"room", every}, {"soup", every}, {"tilted", every}, {"room", presplit}}) {
+  BuildOptions small = every;
+  small.epo_max_refs = 40;
+  for (const auto& [kind, o] : {std::pair{"room", every},
+                                {"soup", every},
+                                {"tilted", every},
+                                {"room", presplit},
+                                {"tilted", small}}) {
     const auto t = scene(kind);
     EpoBuildStats stats;
     const Bvh bvh = build_epo(t, o, stats);
@@ -255,6 +264,19 @@ TEST(EpoBuilder, HandedDownOverlapIsTheExactEpo) {
     // The estimate is an estimate, but of the right size.
     EXPECT_GT(stats.estimated_epo, 0.2 * exact.epo) << kind;
     EXPECT_LT(stats.estimated_epo, 5.0 * exact.epo) << kind;
+  }
+}
+
+// Nodes of epo_max_refs and more are split by the SAH term alone: with no node between
+// epo_min_refs and epo_max_refs the tree is the `sah` tree, and in between the EPO term steers.
+TEST(EpoBuilder, NodesOfEpoMaxRefsAndMoreSplitByTheSahAlone) {
+  for (const char* kind : {"room", "soup", "tilted"}) {
+    const auto t = scene(kind);
+    BuildOptions o = epo_options(0.5);
+    o.epo_min_refs = o.epo_max_refs = 32;
+    EXPECT_TRUE(build(t, "epo", o) == build(t, "sah", o)) << kind;
+    o.epo_max_refs = 0;
+    EXPECT_FALSE(build(t, "epo", o) == build(t, "sah", o)) << kind;
   }
 }
 
@@ -349,6 +371,18 @@ TEST(EpoSlabs, ClosedFormMatchesClipping) {
   EXPECT_NEAR(slab_range(whole, grid, grid.plane(1) + 0.25 * grid.width, grid.plane(2)),
               0.75 * whole[1], 1e-12);
   EXPECT_EQ(slab_range(whole, grid, 5.0, 6.0), 0.0);
+}
+
+// A piece's area spread evenly over an interval: each slab holds the area times the fraction of
+// the interval inside it (hand-derived: [0.5, 2.5] on slabs of width 1 from 0).
+TEST(EpoSlabs, IntervalSpreadsTheAreaByLength) {
+  const SlabGrid grid(0.0, 4.0, 4);
+  std::vector<double> h(4, 0.0);
+  interval_slabs(0.5, 2.5, 2.0, grid, [&](int s, double a) { h[std::size_t(s)] += a; });
+  EXPECT_EQ(h, (std::vector<double>{0.5, 1.0, 0.5, 0.0}));
+  std::vector<double> one(4, 0.0);
+  interval_slabs(1.25, 1.75, 3.0, grid, [&](int s, double a) { one[std::size_t(s)] += a; });
+  EXPECT_EQ(one, (std::vector<double>{0.0, 3.0, 0.0, 0.0}));
 }
 
 TEST(EpoSlabs, FlatAxisHasOneSlab) {

@@ -85,6 +85,7 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"presplit_priority", d.presplit_by_overlap ? "overlap" : "area"},
       {"epo_weight", d.epo_depth_weight ? (*d.epo_depth_weight ? "depth" : "plain") : "auto"},
       {"epo_min_refs", std::to_string(d.epo_min_refs)},
+      {"epo_max_refs", std::to_string(d.epo_max_refs)},
       {"lookahead_depth", std::to_string(d.lookahead_depth)},
       {"lookahead_candidates", std::to_string(d.lookahead_candidates)},
       {"lookahead_cost", d.lookahead_epo ? "epo" : "sah"},

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <variant>
 
 #include "cli_run.h"
@@ -33,19 +34,26 @@ TEST(CliOptions, BuildHelpListsEveryFlagWithItsDefault) {
   }
 }
 
-TEST(CliOptions, EveryFlagSetsItsOption) {
+// Runs `metrics` with every option that `builder` reads set to another value than its default
+// (spatial splits on or off), checks the JSON's options, and adds the keys it set to `covered`.
+void check_every_flag(const std::string& builder, bool spatial, std::set<std::string>& covered) {
   TempDir dir;
   const std::string json = dir.file("m.json");
-  // lookahead+opt with --lookahead-cost epo (other_value's choice) reads every option.
-  std::vector<std::string> args = {"metrics", kRoom, "--builder", "lookahead+opt", "--json", json};
+  std::vector<std::string> args = {"metrics", kRoom, "--builder", builder, "--json", json};
   BuildOptions want;
+  for (const BuildOption& row : build_options()) row.set_text(want, other_value(row));
+  want.spatial_splits = spatial;
   for (const BuildOption& row : build_options()) {
-    const std::string v = other_value(row);
-    row.set_text(want, v);
-    if (row.kind == OptionKind::flag)
-      args.push_back(row.flag());
-    else
-      args.insert(args.end(), {row.flag(), v});
+    if (!unused_reason(row, builder, want).empty()) {
+      row.set_text(want, row.text(BuildOptions{}));
+      continue;
+    }
+    covered.insert(std::string(row.key));
+    if (row.kind == OptionKind::flag) {
+      if (std::get<bool>(row.get(want))) args.push_back(row.flag());
+    } else {
+      args.insert(args.end(), {row.flag(), row.text(want)});
+    }
   }
   ASSERT_NE(want.seed, BuildOptions{}.seed);
   const CliResult r = run_cli(dir, args);
@@ -53,7 +61,17 @@ TEST(CliOptions, EveryFlagSetsItsOption) {
   const nlohmann::json got = read_json(json)["tree"]["options"];
   EXPECT_EQ(got.size(), build_options().size());
   for (const BuildOption& row : build_options())
-    EXPECT_EQ(got[std::string(row.key)], json_of(row.get(want))) << row.flag();
+    EXPECT_EQ(got[std::string(row.key)], json_of(row.get(want))) << builder << " " << row.flag();
+}
+
+TEST(CliOptions, EveryFlagSetsItsOption) {
+  // lookahead+opt with --lookahead-cost epo (other_value's choice) and spatial splits reads every
+  // option but those for object splits only, which epo+opt without spatial splits reads.
+  std::set<std::string> covered;
+  check_every_flag("lookahead+opt", true, covered);
+  check_every_flag("epo+opt", false, covered);
+  for (const BuildOption& row : build_options())
+    EXPECT_TRUE(covered.count(std::string(row.key))) << row.key;
 }
 
 TEST(CliOptions, DefaultsAreTheTablesAndTheDescriptionListsWhatTheBuilderUses) {

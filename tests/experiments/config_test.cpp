@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "epobvh/builder/option_table.h"
@@ -243,25 +244,43 @@ TEST(ExperimentConfig, RaySeedsAreExactIntegers) {
 }
 
 TEST(ExperimentConfig, EveryGridKeySetsItsOption) {
-  // lookahead+opt with lookahead_cost epo reads every option of the grid.
-  std::string text = scene + rays + "[[builder]]\nname = \"lookahead+opt\"\n";
-  std::string label = "lookahead+opt";
-  for (const std::string& key : grid_parameters()) {
-    const BuildOption& row = *find_build_option(key);
-    const std::string v = test::other_value(row);
-    const std::string quote = row.kind == OptionKind::choice ? "\"" : "";
-    text += fmt::format("{} = {}{}{}\n", key, quote, v, quote);
-    label += fmt::format(" {}={}", key, v);
+  // lookahead+opt with lookahead_cost epo and spatial splits reads every option of the grid but
+  // those for object splits only, which a second builder, epo+opt without spatial splits, reads.
+  BuildOptions all;
+  for (const std::string& key : grid_parameters())
+    find_build_option(key)->set_text(all, test::other_value(*find_build_option(key)));
+  BuildOptions object = all;
+  object.spatial_splits = false;
+  std::string text = scene + rays;
+  std::vector<std::pair<std::string, std::vector<std::string>>> trees;  // label, keys
+  for (const auto& [builder, o] : {std::pair{"lookahead+opt", all}, {"epo+opt", object}}) {
+    text += fmt::format("[[builder]]\nname = \"{}\"\n", builder);
+    std::string label = builder;
+    std::vector<std::string> keys;
+    for (const std::string& key : grid_parameters()) {
+      const BuildOption& row = *find_build_option(key);
+      if (!unused_reason(row, builder, o).empty()) continue;
+      const std::string v = row.text(o);
+      const std::string quote = row.kind == OptionKind::choice ? "\"" : "";
+      text += fmt::format("{} = {}{}{}\n", key, quote, v, quote);
+      label += fmt::format(" {}={}", key, v);
+      keys.push_back(key);
+    }
+    trees.emplace_back(label, keys);
   }
   const ExperimentConfig c = parse_config_text(text, "grid.toml");
-  ASSERT_EQ(c.trees.size(), 1u);
+  ASSERT_EQ(c.trees.size(), 2u);
   const BuildOptions d;
-  for (const std::string& key : grid_parameters()) {
-    const BuildOption& row = *find_build_option(key);
-    EXPECT_EQ(row.text(c.trees[0].options), test::other_value(row)) << key;
-    EXPECT_NE(row.text(c.trees[0].options), row.text(d)) << key;
+  std::set<std::string> covered;
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (const std::string& key : trees[i].second) {
+      const BuildOption& row = *find_build_option(key);
+      EXPECT_EQ(row.text(c.trees[i].options), row.text(i == 0 ? all : object)) << key;
+      if (row.text(c.trees[i].options) != row.text(d)) covered.insert(key);
+    }
+    EXPECT_EQ(c.trees[i].label, trees[i].first);
   }
-  EXPECT_EQ(c.trees[0].label, label);
+  for (const std::string& key : grid_parameters()) EXPECT_TRUE(covered.count(key)) << key;
 }
 
 TEST(ExperimentConfig, GridAndCostKeysAreTheOptionTables) {

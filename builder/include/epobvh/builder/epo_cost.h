@@ -21,6 +21,7 @@
 // exact EPO.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -52,8 +53,27 @@ struct ForeignTriangle {
   Boxf piece;
 };
 
+// A foreign list in the chunks it was built in, in order: a child's list is scanned from its
+// parent's chunk by chunk in parallel, and keeping the chunks spares copying every entry into one
+// list (on large nodes that copy, into fresh pages, cost more than the scan).
+using ForeignChunk = std::vector<ForeignTriangle>;
+struct ForeignList {
+  std::vector<ForeignChunk> chunks;
+
+  std::size_t size() const {
+    std::size_t n = 0;
+    for (const auto& c : chunks) n += c.size();
+    return n;
+  }
+  template <typename F>
+  void for_each(F&& f) const {
+    for (const auto& c : chunks)
+      for (const ForeignTriangle& t : c) f(t);
+  }
+};
+
 struct EpoState {
-  std::vector<ForeignTriangle> foreign;
+  ForeignList foreign;
   double foreign_area = 0;  // Area((S \ Q(n)) ∩ B_n), the sum over `foreign`
   Slabs3 foreign_slabs;     // the foreign surface's histograms on the node's grid, of h slabs
   int h = 0;                // 0: not computed
@@ -103,6 +123,10 @@ struct EpoCost {
   // Nodes of fewer references are split by the SAH term alone: they carry no foreign list and
   // score no overlap (their estimates steer little and cost the most, being the most numerous).
   std::size_t min_refs = 1;
+  // Nodes of at least this many are scored by the SAH term alone too, but keep their foreign list
+  // (without histograms) for their descendants: with object splits the estimate steers the
+  // splits of the smaller nodes only, and the large ones' references are the most to measure.
+  std::size_t large_refs = SIZE_MAX;
   int bins = 32;            // the search's, which sizes the histograms
   bool unique_refs = true;  // one reference per triangle (no pre-splits, no spatial splits)
   const std::vector<Triangle>* triangles = nullptr;
@@ -118,6 +142,8 @@ struct EpoCost {
     h.share = 1 - alpha;
     return h;
   }
+
+  bool scores_epo(std::size_t n) const { return alpha > 0 && n >= min_refs && n < large_refs; }
 
   State root_state(const NodeInfo&) const { return {}; }
   Context context(const NodeInfo& node, const State& s, int bins) const;

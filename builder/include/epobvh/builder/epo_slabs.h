@@ -58,6 +58,22 @@ void triangle_slabs(double xa, double xb, double xc, double area, const SlabGrid
   add(s1, area * (1.0 - below));
 }
 
+// Calls add(slab, area) for `area` spread evenly over [lo, hi] (lo < hi), on every slab of `grid`
+// the interval reaches: the histogram of a piece whose exact one would take a clip.
+template <typename Add>
+void interval_slabs(double lo, double hi, double area, const SlabGrid& grid, Add&& add) {
+  const int s0 = grid.slab(lo), s1 = grid.slab(hi);
+  if (s0 == s1) return add(s0, area);
+  const double per_length = area / (hi - lo);
+  double x = lo;
+  for (int s = s0; s < s1; ++s) {
+    const double next = grid.plane(s + 1);
+    add(s, per_length * (next - x));
+    x = next;
+  }
+  add(s1, per_length * (hi - x));
+}
+
 // A convex polygon (a triangle clipped to a box) as the fan of triangles from its first corner,
 // with their areas, computed once for the three axes.
 struct PolygonFan {

@@ -39,8 +39,11 @@ struct BuildOptions {
   // (docs/results.md: plain weights explode the SAH of object splits, pay with spatial ones).
   std::optional<bool> epo_depth_weight;
   // epo_min_refs: nodes of fewer references are split by the SAH alone. 0 (auto): 32 with object
-  // splits, 1 (every node EPO-aware) with spatial splits (docs/builder.md).
+  // splits, 16 with spatial splits (docs/builder.md).
   int epo_min_refs = 0;
+  // epo_max_refs: with object splits, nodes of at least this many references are split by the SAH
+  // alone too; 0: no limit (docs/builder.md).
+  int epo_max_refs = 512;
   // The `lookahead` builder (docs/builder.md, "Look-ahead"): the cheapest lookahead_candidates
   // splits of a node are scored on temporary subtrees of lookahead_depth levels, under the SAH or
   // (lookahead_cost epo) the `epo` builder's cost with its options.

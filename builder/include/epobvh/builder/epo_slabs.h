@@ -8,7 +8,8 @@
 // so the area with x in [a, b] is the triangle's area times the probability that a uniform point of
 // a triangle with corner coordinates x0 <= x1 <= x2 lands in [a, b]: the triangular distribution,
 // whose CDF is quadratic on [x0, x1] and on [x1, x2]. A clipped piece is a convex polygon, a fan of
-// such triangles.
+// such triangles; where a piece's exact spread would take another clip, its area can be spread
+// evenly over its box instead (interval_slabs).
 
 #include <algorithm>
 #include <array>

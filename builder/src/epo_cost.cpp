@@ -278,14 +278,17 @@ void add_contained(const Triangle* triangles, const Candidate& c, int h, const S
   for (int k = 0; k < 3 && h > 0; ++k) {
     auto add = [&](int s, double a) { out.slabs.v[std::size_t(k * h + s)] += a; };
     const double lo = c.piece.lo[k], hi = c.piece.hi[k];
+    if (!c.whole) {
+      interval_slabs(lo, hi, c.area, grid[k], add);
+      continue;
+    }
+    // A whole triangle in one slab needs no look-up of its corners.
     const int s0 = grid[k].slab(lo);
     if (s0 == grid[k].slab(hi)) {
       add(s0, c.area);
-    } else if (c.whole) {
+    } else {
       const Triangle& t = triangles[c.tri];
       triangle_slabs(t.v0[k], t.v1[k], t.v2[k], c.area, grid[k], add);
-    } else {
-      interval_slabs(lo, hi, c.area, grid[k], add);
     }
   }
 }

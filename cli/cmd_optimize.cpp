@@ -52,6 +52,7 @@ std::string optimized_description(const Tree& tree, const BuildOptions& o) {
   d.opt_iterations = o.opt_iterations;
   d.opt_candidates = o.opt_candidates;
   d.opt_schedule = o.opt_schedule;
+  d.opt_treelet = o.opt_treelet;
   const std::string base(split_builder_name(tree.builder).base);
   return describe(base + std::string(kOptSuffix), d);
 }
@@ -113,7 +114,8 @@ void add_optimize_command(CLI::App& app) {
   static const BuildOption alpha = renamed("opt_alpha", "alpha"),
                            iterations = renamed("opt_iterations", "iterations"),
                            candidates = renamed("opt_candidates", "candidates"),
-                           schedule = renamed("opt_schedule", "schedule");
+                           schedule = renamed("opt_schedule", "schedule"),
+                           treelet = renamed("opt_treelet", "treelet");
   static const BuildOption time_limit{
       .key = "time_limit", .kind = OptionKind::number, .range = {.min = 0, .above_min = true}};
   const auto add_row = [&](const BuildOption& row, const std::string& help) {
@@ -133,6 +135,10 @@ void add_optimize_command(CLI::App& app) {
           "how the moves are made: sequential, or batched (each round's best moves searched in "
           "parallel, the non-conflicting ones made together)")
       ->default_str(schedule.text(BuildOptions{}));
+  add_row(treelet,
+          "when reinsertion gains no more, rebuild the treelets of this many subtrees in their "
+          "best topology (Karras and Aila 2013), then reinsert again; 0: none")
+      ->default_str(treelet.text(BuildOptions{}));
   add_checked_option(
       *cmd, time_limit, [a = args.get()](const OptionValue& v) { a->time_limit = to_number(v); },
       "stop after this many seconds (the tree then depends on the machine's speed)");
@@ -144,7 +150,7 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--accept-seed", args->accept_seed,
                   "seed of the training rays; measure the result on rays of another seed")
       ->default_str("2");
-  add_build_options(*cmd, args->build, {"ct", "ci", "threads"});
+  add_build_options(*cmd, args->build, {"max_leaf", "ct", "ci", "threads"});
   add_load_options(*cmd, args->load);
   cmd->callback([args] {
     const Scene scene = load(args->spec, args->load);
@@ -169,9 +175,8 @@ void add_optimize_command(CLI::App& app) {
                                          : fmt::format(", measured {:.4f} ({})", round.measured,
                                                        round.accepted ? "kept" : "undone");
         fmt::print(
-            stderr,
-            "epobvh: round {}/{}: {} moves{}, SAH {:.4f}, EPO {:.4f}, p {:.4f}{}, {:.1f} s\n",
-            round.round, o.iterations, round.moves,
+            stderr, "epobvh: round {}/{}: {} {}{}, SAH {:.4f}, EPO {:.4f}, p {:.4f}{}, {:.1f} s\n",
+            round.round, o.iterations, round.moves, round.treelets ? "treelets rebuilt" : "moves",
             round.fell_back ? " (the batch undone, made sequentially)" : "", round.objective.sah,
             round.objective.epo, round.objective.p, measured, round.seconds);
       });
@@ -189,6 +194,7 @@ void add_optimize_command(CLI::App& app) {
     for (const ReinsertionRound& round : r.rounds)
       rounds.push_back({{"round", round.round},
                         {"moves", round.moves},
+                        {"treelets", round.treelets},
                         {"seconds", round.seconds},
                         {"objective", to_json(round.objective)},
                         {"measured", round.measured},

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -22,11 +23,13 @@ namespace {
 
 constexpr std::uint32_t kNone = UINT32_MAX;
 
-// The tree with parent links. Node ids are the input's indices; a move reuses P's id for N.
+// The tree with parent links. Node ids are the input's indices; a move reuses P's id for N. A
+// treelet that collapses leaves into one appends the new leaf's references to refs.
 struct Tree {
   std::vector<Boxf> box;
   std::vector<std::array<std::uint32_t, 2>> child;
   std::vector<std::uint32_t> parent, first, count;  // a leaf's references: refs[first, +count)
+  std::vector<std::uint32_t> refs;
   std::uint32_t root = 0;
 
   bool leaf(std::uint32_t n) const { return count[n] > 0; }
@@ -42,6 +45,7 @@ Tree to_tree(const Bvh& bvh) {
   t.parent.assign(n, kNone);
   t.first.resize(n);
   t.count.resize(n);
+  t.refs = bvh.refs;
   for (std::uint32_t i = 0; i < n; ++i) {
     const BvhNode& node = bvh.nodes[i];
     t.box[i] = node.bounds;
@@ -73,7 +77,7 @@ Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
   ids.assign(t.box.size(), kNone);
   out.triangle_count = input.triangle_count;
   out.nodes.reserve(t.box.size());
-  out.refs.reserve(input.refs.size());
+  out.refs.reserve(t.refs.size());
   out.nodes.push_back({t.box[t.root], 0, 0});
   std::vector<std::pair<std::uint32_t, std::uint32_t>> stack = {{t.root, 0}};  // (id, slot)
   while (!stack.empty()) {
@@ -84,8 +88,8 @@ Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
     if (t.leaf(n)) {
       node.index = std::uint32_t(out.refs.size());
       node.count = t.count[n];
-      out.refs.insert(out.refs.end(), input.refs.begin() + t.first[n],
-                      input.refs.begin() + t.first[n] + t.count[n]);
+      out.refs.insert(out.refs.end(), t.refs.begin() + t.first[n],
+                      t.refs.begin() + t.first[n] + t.count[n]);
       continue;
     }
     const std::uint32_t c = std::uint32_t(out.nodes.size());
@@ -95,6 +99,7 @@ Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
     stack.push_back({t.child[n][1], c + 1});
     stack.push_back({t.child[n][0], c});
   }
+  ids.resize(out.nodes.size());  // collapsed leaves leave ids unused
   return out;
 }
 
@@ -169,6 +174,10 @@ class Reinserter {
   // moved sequentially. Into log.moves, .proposed, .batches and .fell_back.
   void batched_round(std::span<const std::uint32_t> nodes, Workspace& w, ReinsertionRound& log,
                      const std::function<bool()>& stop);
+  // Treelet restructuring (Karras and Aila 2013) under p: every inner node, lowest first, is the
+  // root of a treelet of up to `leaves` subtrees, rearranged into the topology of least p; the
+  // treelets changed.
+  std::size_t treelet_round(int leaves);
   // The nodes to move in a round: the largest terms of p first.
   std::vector<std::uint32_t> costliest(std::size_t k) const;
   Objective tracked() const;
@@ -206,6 +215,20 @@ class Reinserter {
                  std::vector<Change>* changes = nullptr) const;
   double query(std::uint32_t n, const Boxf& b, Scratch& sc) const;
   Proposal propose(std::uint32_t x, Scratch& sc, std::vector<Change>* changes) const;
+
+  struct Treelet {
+    std::vector<std::uint32_t> leaves, inner;  // inner[0]: the root
+  };
+  struct TreeletScratch;
+  // A leaf a treelet collapsed into one: its node and references, appended after the round.
+  struct Collapsed {
+    std::uint32_t node;
+    std::vector<std::uint32_t> refs;
+  };
+  Treelet treelet(std::uint32_t root, int leaves) const;
+  bool restructure(std::uint32_t root, int leaves, TreeletScratch& ts,
+                   std::vector<Collapsed>& collapsed);
+  std::vector<std::uint32_t> distinct_refs(const Treelet& tl, std::uint32_t s) const;
 
   void refit_up(std::uint32_t from);
   void detach(std::uint32_t x);
@@ -455,6 +478,184 @@ Proposal Reinserter::propose(std::uint32_t x, Scratch& sc, std::vector<Change>* 
   return r;
 }
 
+// The treelet of `root`: its children, then, while it has fewer than `leaves` leaves, the leaf
+// of largest area that is an inner node replaced by its children (Karras and Aila 2013).
+Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
+  Treelet tl{{t_.child[root][0], t_.child[root][1]}, {root}};
+  while (int(tl.leaves.size()) < leaves) {
+    std::size_t best = tl.leaves.size();
+    for (std::size_t i = 0; i < tl.leaves.size(); ++i) {
+      const std::uint32_t l = tl.leaves[i];
+      if (t_.leaf(l)) continue;
+      if (best == tl.leaves.size() || area(l) > area(tl.leaves[best]) ||
+          (area(l) == area(tl.leaves[best]) && l < tl.leaves[best]))
+        best = i;
+    }
+    if (best == tl.leaves.size()) break;
+    const std::uint32_t l = tl.leaves[best];
+    tl.inner.push_back(l);
+    tl.leaves[best] = t_.child[l][0];
+    tl.leaves.push_back(t_.child[l][1]);
+  }
+  return tl;
+}
+
+// Per subset s of a treelet's leaves (bit i: leaf i), the node that would hold them: its box,
+// Area(Q(n)), Area(S ∩ B), its references if it were a leaf (0: it cannot be one), the least p of
+// a subtree over them, and its best first child (0: a leaf).
+struct Reinserter::TreeletScratch {
+  static constexpr int kMaxLeaves = 8;
+  std::array<Boxf, 1 << kMaxLeaves> box;
+  std::array<double, 1 << kMaxLeaves> own, in_box, cost;
+  std::array<std::uint32_t, 1 << kMaxLeaves> refs, split;
+};
+
+// The references of the treelet leaves in s, all of them leaves of the tree, each triangle once:
+// the pieces of one triangle that spatial splits put into two leaves become one reference again.
+std::vector<std::uint32_t> Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s) const {
+  std::vector<std::uint32_t> r;
+  for (; s; s &= s - 1) {
+    const std::uint32_t l = tl.leaves[std::countr_zero(s)];
+    r.insert(r.end(), t_.refs.begin() + t_.first[l], t_.refs.begin() + t_.first[l] + t_.count[l]);
+  }
+  std::ranges::sort(r);
+  r.erase(std::unique(r.begin(), r.end()), r.end());
+  return r;
+}
+
+// The treelet of `root` rebuilt in the topology of least p, if it gains: dynamic programming over
+// the subsets of its leaves, where a subset of the tree's leaves may also become one leaf of at
+// most max_leaf references (Karras and Aila 2013). Only the treelet's inner nodes change their
+// box and Q(n), and the root keeps both, so p changes by their terms and those of the leaves
+// collapsed alone. The inner nodes keep their ids; a collapsed leaf takes one of them.
+bool Reinserter::restructure(std::uint32_t root, int leaves, TreeletScratch& ts,
+                             std::vector<Collapsed>& collapsed) {
+  const Treelet tl = treelet(root, leaves);
+  const int k = int(tl.leaves.size());
+  if (k < 3) return false;
+  const std::uint32_t full = (1u << k) - 1;
+  const double c_t = o_.cost.c_t, c_i = o_.cost.c_i;
+  const double sah_scale = p_scale_sah(), epo_scale = p_scale_epo();
+  // C_n's weight in p of a node over s: A(B) in the SAH, Area((S \ Q(n)) ∩ B) in EPO.
+  const auto weight = [&](std::uint32_t s) {
+    return sah_scale * double(ts.box[s].area()) + epo_scale * (ts.in_box[s] - ts.own[s]);
+  };
+  // The subsets' boxes, areas of Q(n), and references as a leaf (0: it cannot be one). Their
+  // Area(S ∩ B) starts as a lower bound, the largest of their leaves' own.
+  ts.refs[0] = 0;
+  for (std::uint32_t s = 1; s <= full; ++s) {
+    const std::uint32_t low = s & (~s + 1), rest = s ^ low;
+    const std::uint32_t leaf = tl.leaves[std::countr_zero(s)];
+    ts.box[s] = rest ? join(ts.box[rest], t_.box[leaf]) : t_.box[leaf];
+    ts.own[s] = rest ? ts.own[rest] + own_[leaf] : own_[leaf];
+    ts.in_box[s] = rest ? std::max(ts.in_box[rest], in_box_[leaf]) : in_box_[leaf];
+    ts.refs[s] = (rest && !ts.refs[rest]) || !t_.leaf(leaf) ? 0 : ts.refs[rest] + t_.count[leaf];
+  }
+  ts.in_box[full] = in_box_[root];
+  const std::uint32_t max_leaf = std::uint32_t(o_.max_leaf);
+  for (std::uint32_t s = 1; s <= full; ++s)
+    if (std::popcount(s) > 1 && ts.refs[s] > 0)
+      ts.refs[s] = ts.refs[s] <= 2 * max_leaf ? std::uint32_t(distinct_refs(tl, s).size()) : 0;
+  // The least p over every subset, the cheapest split of s or s as one leaf.
+  const auto solve = [&] {
+    for (std::uint32_t s = 1; s <= full; ++s) {
+      const std::uint32_t low = s & (~s + 1);
+      if (s == low) {
+        // A subtree below the treelet stays as it is; a leaf's term is counted to compare it
+        // with the leaves it may be collapsed with.
+        ts.cost[s] = ts.refs[s] ? c_i * ts.refs[s] * weight(s) : 0.0;
+        continue;
+      }
+      double best = std::numeric_limits<double>::infinity();
+      // Each partition once: the part that holds the lowest leaf first.
+      for (std::uint32_t sub = (s - 1) & s; sub; sub = (sub - 1) & s) {
+        if (!(sub & low)) continue;
+        const double c = ts.cost[sub] + ts.cost[s ^ sub];
+        if (c < best) {
+          best = c;
+          ts.split[s] = sub;
+        }
+      }
+      ts.cost[s] = best + c_t * weight(s);
+      if (ts.refs[s] && ts.refs[s] <= max_leaf && c_i * ts.refs[s] * weight(s) < ts.cost[s]) {
+        ts.cost[s] = c_i * ts.refs[s] * weight(s);
+        ts.split[s] = 0;
+      }
+    }
+    return ts.cost[full];
+  };
+  double current = 0;
+  for (std::uint32_t n : tl.inner) current += sah_scale * c_t * area(n) + epo_scale * term_[n];
+  for (std::uint32_t s = 1; s <= full; s <<= 1)
+    current += ts.refs[s] ? c_i * ts.refs[s] * weight(s) : 0.0;
+  // On the lower bounds first: most treelets cannot gain, and are known so without a query.
+  if (!(solve() < current - tolerance_)) return false;
+  if (index_) {
+    for (std::uint32_t s = 1; s < full; ++s)
+      if (std::popcount(s) > 1) ts.in_box[s] = index_->area_in(ts.box[s]);
+    if (!(solve() < current - tolerance_)) return false;
+  }
+  std::size_t next = 1;  // tl.inner[next]: the id the next inner node takes
+  const auto rebuild = [&](const auto& self, std::uint32_t s, std::uint32_t id) -> void {
+    t_.box[id] = ts.box[s];
+    own_[id] = ts.own[s];
+    in_box_[id] = ts.in_box[s];
+    if (ts.split[s] == 0) {
+      collapsed.push_back({id, distinct_refs(tl, s)});
+      t_.count[id] = std::uint32_t(collapsed.back().refs.size());
+    } else {
+      const std::array<std::uint32_t, 2> parts = {ts.split[s], s ^ ts.split[s]};
+      for (int c = 0; c < 2; ++c) {
+        std::uint32_t child = tl.leaves[std::countr_zero(parts[c])];
+        if (std::popcount(parts[c]) > 1) {
+          child = tl.inner[next++];
+          self(self, parts[c], child);
+        }
+        t_.child[id][c] = child;
+        t_.parent[child] = id;
+      }
+    }
+    term_[id] = index_ ? term(id) : 0.0;
+  };
+  rebuild(rebuild, full, root);
+  return true;
+}
+
+// Treelets of nodes of one height are disjoint (no one is the ancestor of another), so they are
+// rebuilt in parallel; a rebuild keeps its root's subtree the same set, so the heights taken at
+// the start keep them disjoint to the end. The same tree for any thread count.
+std::size_t Reinserter::treelet_round(int leaves) {
+  const std::vector<std::uint32_t> order = preorder(t_);
+  std::vector<std::uint32_t> height(t_.box.size(), 0);
+  std::vector<std::vector<std::uint32_t>> by_height;
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    if (t_.leaf(*it)) continue;
+    const auto [a, b] = t_.child[*it];
+    height[*it] = 1 + std::max(height[a], height[b]);
+    if (height[*it] >= by_height.size()) by_height.resize(height[*it] + 1);
+    by_height[height[*it]].push_back(*it);
+  }
+  tbb::enumerable_thread_specific<TreeletScratch> scratch;
+  std::size_t changed = 0;
+  for (std::size_t h = 2; h < by_height.size(); ++h) {
+    const std::vector<std::uint32_t>& roots = by_height[h];
+    std::vector<char> done(roots.size(), 0);
+    std::vector<std::vector<Collapsed>> collapsed(roots.size());
+    parallel_chunks(roots.size(), 8, [&](std::size_t b, std::size_t e) {
+      TreeletScratch& ts = scratch.local();
+      for (std::size_t i = b; i < e; ++i) done[i] = restructure(roots[i], leaves, ts, collapsed[i]);
+    });
+    changed += std::size_t(std::ranges::count(done, 1));
+    for (const std::vector<Collapsed>& list : collapsed)
+      for (const Collapsed& c : list) {
+        t_.first[c.node] = std::uint32_t(t_.refs.size());
+        t_.refs.insert(t_.refs.end(), c.refs.begin(), c.refs.end());
+      }
+  }
+  resum();
+  return changed;
+}
+
 void Reinserter::refit_up(std::uint32_t from) {
   for (std::uint32_t a = from; a != kNone; a = t_.parent[a]) {
     const double before = area(a);
@@ -682,13 +883,19 @@ ReinsertionResult optimize_reinsertion(
     // A batch is made whole: the time is checked before it.
     if (batched && stop()) break;
     const std::vector<std::uint32_t> ranked = opt.costliest((slice + 1) * batch);
-    if (ranked.size() <= slice * batch) break;
     ReinsertionRound log;
     log.round = round;
+    // Treelets when reinsertion has gained little on every slice, and in the last round.
+    const bool exhausted = ranked.size() <= slice * batch;
+    if (exhausted && options.treelet == 0) break;
+    log.treelets = options.treelet > 0 && (exhausted || round == options.iterations);
     std::optional<Reinserter> before;
     if (measuring) before = opt;
-    const std::span<const std::uint32_t> nodes(ranked.begin() + slice * batch, ranked.end());
-    if (batched)
+    const std::span<const std::uint32_t> nodes(
+        ranked.begin() + std::min(slice * batch, ranked.size()), ranked.end());
+    if (log.treelets)
+      log.moves = opt.treelet_round(options.treelet);
+    else if (batched)
       opt.batched_round(nodes, workspace, log, stop);
     else
       log.moves = opt.sequential_round(nodes, workspace.local(), stop);
@@ -706,8 +913,10 @@ ReinsertionResult optimize_reinsertion(
     log.seconds = seconds();
     r.rounds.push_back(log);
     if (progress) progress(log);
-    if (!log.accepted || p - log.objective.p < options.min_gain * std::abs(p)) ++slice;
+    const bool gained = log.accepted && p - log.objective.p >= options.min_gain * std::abs(p);
     p = log.objective.p;
+    if (log.treelets && !gained) break;
+    slice = log.treelets ? 0 : slice + !gained;
   }
   r.tracked = opt.tracked();
   std::vector<std::uint32_t> ids;
@@ -733,6 +942,8 @@ ReinsertionOptions reinsertion_options(const BuildOptions& o) {
   r.iterations = o.opt_iterations;
   r.candidates = o.opt_candidates;
   r.schedule = o.opt_schedule;
+  r.treelet = o.opt_treelet;
+  r.max_leaf = o.max_leaf;
   return r;
 }
 

@@ -105,6 +105,7 @@ def build(
     opt_iterations: int = ...,
     opt_candidates: int = ...,
     opt_schedule: str = ...,
+    opt_treelet: int = ...,
     width: int = ...,
     wide_max_leaf: int = ...,
     threads: int = ...,

@@ -94,6 +94,7 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"opt_iterations", std::to_string(d.opt_iterations)},
       {"opt_candidates", std::to_string(d.opt_candidates)},
       {"opt_schedule", "sequential"},
+      {"opt_treelet", std::to_string(d.opt_treelet)},
       {"width", std::to_string(d.width)},
       {"wide_max_leaf", std::to_string(d.wide_max_leaf)},
       {"threads", std::to_string(d.threads)},

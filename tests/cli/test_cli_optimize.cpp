@@ -54,6 +54,39 @@ TEST(CliOptimize, BadInputIsRefused) {
   r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--accept-rays", "diffuse:x"});
   EXPECT_EQ(r.status, 2) << describe(r);
   EXPECT_NE(r.err.find("--accept-rays diffuse:x"), std::string::npos) << r.err;
+  r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--treelet", "2"});
+  EXPECT_EQ(r.status, 2) << describe(r);
+  EXPECT_NE(r.err.find("--treelet = 2: must be 0 (none) or in [3, 8]"), std::string::npos) << r.err;
+}
+
+// --treelet: the last round rebuilds treelets; the log says which round did, the description
+// carries the option, and the tree is valid and better in p than reinsertion's alone.
+TEST(CliOptimize, TreeletsInTheLastRound) {
+  TempDir dir;
+  const std::string in = dir.file("in.bvh"), log = dir.file("log.json");
+  ASSERT_EQ(run_cli(dir, {"build", kRoom, "--builder", "median", "-o", in}).status, 0);
+  const Scene scene = load_scene(kRoom);
+  const auto p = [&](const Bvh& b) { return 0.5 * sah(b, {}) + 0.5 * epo(b, scene.triangles).epo; };
+  double p_alone = 0;
+  for (const std::string treelet : {"0", "7"}) {
+    const std::string out = dir.file("out" + treelet + ".bvh");
+    const CliResult r = run_cli(dir, {"optimize", kRoom, "--bvh", in, "-o", out, "--iterations",
+                                      "3", "--treelet", treelet, "--log", log});
+    ASSERT_EQ(r.status, 0) << describe(r);
+    const BvhFile after = read_bvh(out);
+    EXPECT_TRUE(validate(after.bvh, scene.triangles).empty());
+    const nlohmann::json rounds = read_json(log)["rounds"];
+    ASSERT_EQ(rounds.size(), 3u);
+    EXPECT_EQ(rounds.back()["treelets"], treelet == "7");
+    EXPECT_FALSE(rounds.front()["treelets"]);
+    if (treelet == "0") {
+      p_alone = p(after.bvh);
+      continue;
+    }
+    EXPECT_NE(after.builder.find("opt_treelet=7"), std::string::npos) << after.builder;
+    EXPECT_NE(r.err.find("treelets rebuilt"), std::string::npos) << r.err;
+    EXPECT_LT(p(after.bvh), p_alone);
+  }
 }
 
 // With training rays the optimiser reports their measured cost before and after, per round too.

@@ -60,6 +60,7 @@ struct BuildOptions {
   int opt_iterations = 8;
   int opt_candidates = 4;
   OptSchedule opt_schedule = OptSchedule::sequential;
+  int opt_treelet = 0;  // treelet restructuring's leaves per treelet; 0: none
   // The tree's width: 2, the binary tree; 4 or 8, the binary tree collapsed into a BVH4 or BVH8
   // (builder/collapse.h) whose leaves merge binary leaves up to wide_max_leaf references.
   int width = 2;

@@ -8,6 +8,10 @@
 // ancestor, N and P change their box or Q(n), so a move's EPO change is a few exact area queries
 // (SurfaceIndex). docs/builder.md has the details.
 //
+// With `treelet`, treelet restructuring (Karras and Aila 2013) under the same p takes over when
+// reinsertion gains no more: small treelets rebuilt in their best topology, leaves collapsed
+// where that is cheaper (docs/builder.md, "Treelets").
+//
 // The moves are made one after another in a fixed order (OptSchedule::sequential), or in batches
 // (OptSchedule::batched, Meister and Bittner 2018): every node of a round is given its best move
 // on the same tree, in parallel, and the moves that rewire disjoint nodes are made together, the
@@ -43,6 +47,12 @@ struct ReinsertionOptions {
   // after the last slice the optimiser stops.
   double batch = 0.05;
   double min_gain = 1e-3;
+  // Treelet restructuring (Karras and Aila 2013) under p, 0: none. When reinsertion has gained
+  // little on every slice, a round rebuilds the treelet of up to this many subtrees (3 to 8)
+  // below every inner node in its best topology, in which leaves may be collapsed into leaves of
+  // at most max_leaf references; if that gains, reinsertion starts again from the costliest slice.
+  int treelet = 0;
+  int max_leaf = 4;
   double time_limit = 0;  // seconds; 0: none. A limit makes the tree depend on the machine.
   // The measured-cost acceptance: when set, a round is kept only if this cost of the tree (the
   // caller's measurement, say the counting traversal's cost on a training ray set) drops below
@@ -57,8 +67,9 @@ struct Objective {
 };
 
 struct ReinsertionRound {
-  int round = 0;  // 1-based
-  std::size_t moves = 0;
+  int round = 0;          // 1-based
+  std::size_t moves = 0;  // or, in a treelet round, the treelets rebuilt
+  bool treelets = false;
   Objective objective;  // the optimiser's bookkeeping after the round (or its undoing)
   double seconds = 0;   // since the start
   // With measured_cost: the round's tree's measured cost, and whether the round was kept.

@@ -136,8 +136,8 @@ void add_optimize_command(CLI::App& app) {
           "parallel, the non-conflicting ones made together)")
       ->default_str(schedule.text(BuildOptions{}));
   add_row(treelet,
-          "when reinsertion gains no more, rebuild the treelets of this many subtrees in their "
-          "best topology (Karras and Aila 2013), then reinsert again; 0: none")
+          "when reinsertion gains no more and in the last round, rebuild the treelets of this "
+          "many subtrees in their best topology (Karras and Aila 2013); 0: none")
       ->default_str(treelet.text(BuildOptions{}));
   add_checked_option(
       *cmd, time_limit, [a = args.get()](const OptionValue& v) { a->time_limit = to_number(v); },

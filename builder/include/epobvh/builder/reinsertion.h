@@ -48,9 +48,10 @@ struct ReinsertionOptions {
   double batch = 0.05;
   double min_gain = 1e-3;
   // Treelet restructuring (Karras and Aila 2013) under p, 0: none. When reinsertion has gained
-  // little on every slice, a round rebuilds the treelet of up to this many subtrees (3 to 8)
-  // below every inner node in its best topology, in which leaves may be collapsed into leaves of
-  // at most max_leaf references; if that gains, reinsertion starts again from the costliest slice.
+  // little on every slice, and in the last round, a round rebuilds the treelet of up to this many
+  // subtrees (3 to 8) below every inner node in its best topology, in which leaves may be
+  // collapsed into leaves of at most max_leaf references; if that gains, reinsertion starts
+  // again from the costliest slice.
   int treelet = 0;
   int max_leaf = 4;
   double time_limit = 0;  // seconds; 0: none. A limit makes the tree depend on the machine.

@@ -1,10 +1,7 @@
 #include "epobvh/builder/reinsertion.h"
 
-#include <tbb/enumerable_thread_specific.h>
-
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -12,30 +9,14 @@
 #include <queue>
 #include <span>
 
-#include "epobvh/builder/surface_index.h"
 #include "epobvh/core/clip.h"
 #include "epobvh/core/parallel.h"
 #include "objective.h"
+#include "reinserter.h"
 
 namespace epobvh {
 
-namespace {
-
-constexpr std::uint32_t kNone = UINT32_MAX;
-
-// The tree with parent links. Node ids are the input's indices; a move reuses P's id for N. A
-// treelet that collapses leaves into one appends the new leaf's references to refs.
-struct Tree {
-  std::vector<Boxf> box;
-  std::vector<std::array<std::uint32_t, 2>> child;
-  std::vector<std::uint32_t> parent, first, count;  // a leaf's references: refs[first, +count)
-  std::vector<std::uint32_t> refs;
-  std::uint32_t root = 0;
-
-  bool leaf(std::uint32_t n) const { return count[n] > 0; }
-  int slot(std::uint32_t n) const { return child[parent[n]][0] == n ? 0 : 1; }
-  std::uint32_t sibling(std::uint32_t n) const { return child[parent[n]][1 - slot(n)]; }
-};
+namespace reinsertion {
 
 Tree to_tree(const Bvh& bvh) {
   Tree t;
@@ -70,8 +51,6 @@ std::vector<std::uint32_t> preorder(const Tree& t) {
   return order;
 }
 
-// Depth-first, children side by side: the layout of core/bvh.h. `ids` receives the tree's node
-// id of every slot.
 Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
   Bvh out;
   ids.assign(t.box.size(), kNone);
@@ -103,175 +82,10 @@ Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
   return out;
 }
 
-// A place to insert X: as the sibling of `node`, at SAH cost `sah` (c_t A(N) plus the growth of
-// the ancestors, unnormalised).
-struct Position {
-  std::uint32_t node = kNone;
-  double sah = 0;
-  double epo = 0;     // the change of the unnormalised EPO sum, when alpha > 0
-  double in_box = 0;  // Area(S ∩ B_N)
-};
-
-// The working memory of one search at a time: X's removal as an overlay on the shared tree (G's
-// child P read as S, the boxes and sums of G..root refit without X), so that the tree is never
-// changed to score a move and many moves can be scored at once, one Scratch per thread. A mark
-// counts when it carries the current stamp: nothing is cleared between moves.
-struct Scratch {
-  explicit Scratch(std::size_t n)
-      : path_stamp(n, 0), path_slot(n), above_target(n, 0), memo_stamp(n, 0), memo(n) {}
-
-  struct Refit {
-    std::uint32_t node;
-    Boxf box;
-    double own;
-  };
-  std::uint32_t x = kNone, p = kNone, s = kNone, g = kNone;
-  std::vector<Refit> path;  // G..root without X
-  std::uint32_t move = 0, candidate = 0;
-  std::vector<std::uint32_t> path_stamp, path_slot, above_target, memo_stamp;
-  std::vector<double> memo;  // Area(S ∩ B) of the node's box-to-be in this move
-
-  void next_move() {
-    if (++move != 0) return;
-    std::ranges::fill(path_stamp, 0);
-    std::ranges::fill(memo_stamp, 0);
-    move = 1;
-  }
-  void next_candidate() {
-    if (++candidate != 0) return;
-    std::ranges::fill(above_target, 0);
-    candidate = 1;
-  }
-};
-
-// One Scratch per thread, made on first use.
-using Workspace = tbb::enumerable_thread_specific<Scratch>;
-
-// The best move found for X: beside `target`, changing p by `gain` (< 0). `locks`: the nodes the
-// move rewires, X, P, S, G, the target and its parent (Meister and Bittner 2018); moves of one
-// batch lock disjoint sets.
-struct Proposal {
-  std::uint32_t x = kNone, target = kNone;
-  double gain = 0;
-  std::array<std::uint32_t, 6> locks{};
-};
-
-class Reinserter {
- public:
-  // `in_box`: Area(S ∩ B_n) of the input's boxes (alpha > 0).
-  Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles, const SurfaceIndex* index,
-             const std::vector<double>& in_box, const ReinsertionOptions& o);
-
-  // Removes X and inserts it where p drops most; false (and the tree unchanged) when no place
-  // is better than its own.
-  bool move(std::uint32_t x, Scratch& sc);
-  // move() of each node in turn until `stop` says so; the moves made.
-  std::size_t sequential_round(std::span<const std::uint32_t> nodes, Scratch& sc,
-                               const std::function<bool()>& stop);
-  // Meister and Bittner 2018: every node's best move on the same tree, in parallel, then the
-  // non-conflicting ones by gain; the nodes of the others again on the changed tree, until none
-  // is left (or options.batch_passes). A batch that does not lower p is undone and its nodes
-  // moved sequentially. Into log.moves, .proposed, .batches and .fell_back.
-  void batched_round(std::span<const std::uint32_t> nodes, Workspace& w, ReinsertionRound& log,
-                     const std::function<bool()>& stop);
-  // Treelet restructuring (Karras and Aila 2013) under p: every inner node, lowest first, is the
-  // root of a treelet of up to `leaves` subtrees, rearranged into the topology of least p; the
-  // treelets changed.
-  std::size_t treelet_round(int leaves);
-  // The nodes to move in a round: the largest terms of p first.
-  std::vector<std::uint32_t> costliest(std::size_t k) const;
-  Objective tracked() const;
-  const Tree& tree() const { return t_; }
-  double area_in_box(std::uint32_t n) const { return in_box_[n]; }
-
- private:
-  double c_n(std::uint32_t n) const { return t_.leaf(n) ? o_.cost.c_i * t_.count[n] : o_.cost.c_t; }
-  // C_n (Area(S ∩ B_n) - Area(Q(n) ∩ B_n)) from the node's current sums.
-  double term(std::uint32_t n) const { return c_n(n) * (in_box_[n] - own_[n]); }
-  double area(std::uint32_t n) const { return double(t_.box[n].area()); }
-  // The tree as if sc.x were removed.
-  const Boxf& box(std::uint32_t n, const Scratch& sc) const {
-    return sc.path_stamp[n] == sc.move ? sc.path[sc.path_slot[n]].box : t_.box[n];
-  }
-  double own(std::uint32_t n, const Scratch& sc) const {
-    return sc.path_stamp[n] == sc.move ? sc.path[sc.path_slot[n]].own : own_[n];
-  }
-  double area(std::uint32_t n, const Scratch& sc) const { return double(box(n, sc).area()); }
-  std::uint32_t parent(std::uint32_t n, const Scratch& sc) const {
-    return n == sc.s ? sc.g : t_.parent[n];
-  }
-  std::uint32_t child(std::uint32_t n, int i, const Scratch& sc) const {
-    const std::uint32_t c = t_.child[n][i];
-    return c == sc.p ? sc.s : c;
-  }
-  void remove(std::uint32_t x, Scratch& sc) const;
-  std::vector<Position> search(std::uint32_t x, const Scratch& sc) const;
-  double position_sah(std::uint32_t x, std::uint32_t target, const Scratch& sc) const;
-  struct Change {
-    std::uint32_t node;
-    double in_box;
-  };
-  void score_epo(std::uint32_t x, Position& pos, Scratch& sc,
-                 std::vector<Change>* changes = nullptr) const;
-  double query(std::uint32_t n, const Boxf& b, Scratch& sc) const;
-  Proposal propose(std::uint32_t x, Scratch& sc, std::vector<Change>* changes) const;
-
-  struct Treelet {
-    std::vector<std::uint32_t> leaves, inner;  // inner[0]: the root
-  };
-  struct TreeletScratch;
-  // A leaf a treelet collapsed into one: its node and references, appended after the round.
-  struct Collapsed {
-    std::uint32_t node;
-    std::vector<std::uint32_t> refs;
-  };
-  Treelet treelet(std::uint32_t root, int leaves) const;
-  bool restructure(std::uint32_t root, int leaves, TreeletScratch& ts,
-                   std::vector<Collapsed>& collapsed);
-  std::vector<std::uint32_t> distinct_refs(const Treelet& tl, std::uint32_t s) const;
-
-  void refit_up(std::uint32_t from);
-  void detach(std::uint32_t x);
-  void attach(std::uint32_t x, std::uint32_t target);
-  void apply(const std::vector<Change>& changes);
-
-  // A batch's nodes as they were before it, to find what changed and to undo it.
-  struct Saved {
-    std::uint32_t node;
-    Boxf box;
-    std::array<std::uint32_t, 2> child;
-    std::uint32_t parent;
-    double own, in_box, term;
-  };
-  std::vector<Proposal> independent(std::vector<Proposal> proposals, std::size_t& gaining,
-                                    std::vector<std::uint32_t>& blocked) const;
-  std::vector<std::uint32_t> batch(std::span<const std::uint32_t> nodes, Workspace& w,
-                                   ReinsertionRound& log, const std::function<bool()>& stop);
-  bool still_valid(const Proposal& pr) const;
-  void journal(const Proposal& pr, std::vector<Saved>& saved, std::vector<bool>& seen) const;
-  void refresh(const std::vector<Saved>& saved);
-  void restore(const std::vector<Saved>& saved);
-  void resum();
-
-  double p_scale_sah() const { return root_area_ > 0 ? (1 - o_.alpha) / root_area_ : 0.0; }
-  double p_scale_epo() const {
-    return index_ && index_->total() > 0 ? o_.alpha / index_->total() : 0.0;
-  }
-
-  const SurfaceIndex* index_;
-  ReinsertionOptions o_;
-  Tree t_;
-  std::vector<double> own_;     // sum of the areas of the reference pieces below each node
-  std::vector<double> in_box_;  // Area(S ∩ B_n) of the current box
-  std::vector<double> term_;    // C_n (Area(S ∩ B_n) - own_[n]), unnormalised EPO term
-  double sah_sum_ = 0, epo_sum_ = 0, root_area_ = 0;
-  double tolerance_ = 0;  // what a move must gain: more than rounding can
-};
-
 Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
                        const SurfaceIndex* index, const std::vector<double>& in_box,
                        const ReinsertionOptions& o)
-    : index_(index), o_(o), t_(to_tree(bvh)) {
+    : index_(index), triangles_(&triangles), o_(o), t_(to_tree(bvh)) {
   const std::size_t n = t_.box.size();
   own_.assign(n, 0.0);
   in_box_.assign(n, 0.0);
@@ -303,6 +117,22 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
   resum();
   root_area_ = area(t_.root);
   tolerance_ = 1e-12 * std::abs(tracked().p);
+  if (o_.treelet > 0) reserve_ids();
+}
+
+// Treelets that open leaves make more nodes than they had; a tree of R references has at most
+// 2R - 1 nodes, and the ids no node has are kept free.
+void Reinserter::reserve_ids() {
+  const std::size_t n = t_.box.size(), capacity = std::max(n, 2 * t_.refs.size());
+  for (std::size_t id = capacity; id-- > n;) free_.push_back(std::uint32_t(id));
+  t_.box.resize(capacity);
+  t_.child.resize(capacity, {kNone, kNone});
+  t_.parent.resize(capacity, kNone);
+  t_.first.resize(capacity, 0);
+  t_.count.resize(capacity, 0);
+  own_.resize(capacity, 0.0);
+  in_box_.resize(capacity, 0.0);
+  term_.resize(capacity, 0.0);
 }
 
 // The sums in a fixed order: the same bits however the terms came about.
@@ -476,184 +306,6 @@ Proposal Reinserter::propose(std::uint32_t x, Scratch& sc, std::vector<Change>* 
   r.locks = {x, sc.p, sc.s, sc.g, r.target, parent(r.target, sc)};
   if (changes && index_) score_epo(x, places[best], sc, changes);
   return r;
-}
-
-// The treelet of `root`: its children, then, while it has fewer than `leaves` leaves, the leaf
-// of largest area that is an inner node replaced by its children (Karras and Aila 2013).
-Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
-  Treelet tl{{t_.child[root][0], t_.child[root][1]}, {root}};
-  while (int(tl.leaves.size()) < leaves) {
-    std::size_t best = tl.leaves.size();
-    for (std::size_t i = 0; i < tl.leaves.size(); ++i) {
-      const std::uint32_t l = tl.leaves[i];
-      if (t_.leaf(l)) continue;
-      if (best == tl.leaves.size() || area(l) > area(tl.leaves[best]) ||
-          (area(l) == area(tl.leaves[best]) && l < tl.leaves[best]))
-        best = i;
-    }
-    if (best == tl.leaves.size()) break;
-    const std::uint32_t l = tl.leaves[best];
-    tl.inner.push_back(l);
-    tl.leaves[best] = t_.child[l][0];
-    tl.leaves.push_back(t_.child[l][1]);
-  }
-  return tl;
-}
-
-// Per subset s of a treelet's leaves (bit i: leaf i), the node that would hold them: its box,
-// Area(Q(n)), Area(S ∩ B), its references if it were a leaf (0: it cannot be one), the least p of
-// a subtree over them, and its best first child (0: a leaf).
-struct Reinserter::TreeletScratch {
-  static constexpr int kMaxLeaves = 8;
-  std::array<Boxf, 1 << kMaxLeaves> box;
-  std::array<double, 1 << kMaxLeaves> own, in_box, cost;
-  std::array<std::uint32_t, 1 << kMaxLeaves> refs, split;
-};
-
-// The references of the treelet leaves in s, all of them leaves of the tree, each triangle once:
-// the pieces of one triangle that spatial splits put into two leaves become one reference again.
-std::vector<std::uint32_t> Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s) const {
-  std::vector<std::uint32_t> r;
-  for (; s; s &= s - 1) {
-    const std::uint32_t l = tl.leaves[std::countr_zero(s)];
-    r.insert(r.end(), t_.refs.begin() + t_.first[l], t_.refs.begin() + t_.first[l] + t_.count[l]);
-  }
-  std::ranges::sort(r);
-  r.erase(std::unique(r.begin(), r.end()), r.end());
-  return r;
-}
-
-// The treelet of `root` rebuilt in the topology of least p, if it gains: dynamic programming over
-// the subsets of its leaves, where a subset of the tree's leaves may also become one leaf of at
-// most max_leaf references (Karras and Aila 2013). Only the treelet's inner nodes change their
-// box and Q(n), and the root keeps both, so p changes by their terms and those of the leaves
-// collapsed alone. The inner nodes keep their ids; a collapsed leaf takes one of them.
-bool Reinserter::restructure(std::uint32_t root, int leaves, TreeletScratch& ts,
-                             std::vector<Collapsed>& collapsed) {
-  const Treelet tl = treelet(root, leaves);
-  const int k = int(tl.leaves.size());
-  if (k < 3) return false;
-  const std::uint32_t full = (1u << k) - 1;
-  const double c_t = o_.cost.c_t, c_i = o_.cost.c_i;
-  const double sah_scale = p_scale_sah(), epo_scale = p_scale_epo();
-  // C_n's weight in p of a node over s: A(B) in the SAH, Area((S \ Q(n)) ∩ B) in EPO.
-  const auto weight = [&](std::uint32_t s) {
-    return sah_scale * double(ts.box[s].area()) + epo_scale * (ts.in_box[s] - ts.own[s]);
-  };
-  // The subsets' boxes, areas of Q(n), and references as a leaf (0: it cannot be one). Their
-  // Area(S ∩ B) starts as a lower bound, the largest of their leaves' own.
-  ts.refs[0] = 0;
-  for (std::uint32_t s = 1; s <= full; ++s) {
-    const std::uint32_t low = s & (~s + 1), rest = s ^ low;
-    const std::uint32_t leaf = tl.leaves[std::countr_zero(s)];
-    ts.box[s] = rest ? join(ts.box[rest], t_.box[leaf]) : t_.box[leaf];
-    ts.own[s] = rest ? ts.own[rest] + own_[leaf] : own_[leaf];
-    ts.in_box[s] = rest ? std::max(ts.in_box[rest], in_box_[leaf]) : in_box_[leaf];
-    ts.refs[s] = (rest && !ts.refs[rest]) || !t_.leaf(leaf) ? 0 : ts.refs[rest] + t_.count[leaf];
-  }
-  ts.in_box[full] = in_box_[root];
-  const std::uint32_t max_leaf = std::uint32_t(o_.max_leaf);
-  for (std::uint32_t s = 1; s <= full; ++s)
-    if (std::popcount(s) > 1 && ts.refs[s] > 0)
-      ts.refs[s] = ts.refs[s] <= 2 * max_leaf ? std::uint32_t(distinct_refs(tl, s).size()) : 0;
-  // The least p over every subset, the cheapest split of s or s as one leaf.
-  const auto solve = [&] {
-    for (std::uint32_t s = 1; s <= full; ++s) {
-      const std::uint32_t low = s & (~s + 1);
-      if (s == low) {
-        // A subtree below the treelet stays as it is; a leaf's term is counted to compare it
-        // with the leaves it may be collapsed with.
-        ts.cost[s] = ts.refs[s] ? c_i * ts.refs[s] * weight(s) : 0.0;
-        continue;
-      }
-      double best = std::numeric_limits<double>::infinity();
-      // Each partition once: the part that holds the lowest leaf first.
-      for (std::uint32_t sub = (s - 1) & s; sub; sub = (sub - 1) & s) {
-        if (!(sub & low)) continue;
-        const double c = ts.cost[sub] + ts.cost[s ^ sub];
-        if (c < best) {
-          best = c;
-          ts.split[s] = sub;
-        }
-      }
-      ts.cost[s] = best + c_t * weight(s);
-      if (ts.refs[s] && ts.refs[s] <= max_leaf && c_i * ts.refs[s] * weight(s) < ts.cost[s]) {
-        ts.cost[s] = c_i * ts.refs[s] * weight(s);
-        ts.split[s] = 0;
-      }
-    }
-    return ts.cost[full];
-  };
-  double current = 0;
-  for (std::uint32_t n : tl.inner) current += sah_scale * c_t * area(n) + epo_scale * term_[n];
-  for (std::uint32_t s = 1; s <= full; s <<= 1)
-    current += ts.refs[s] ? c_i * ts.refs[s] * weight(s) : 0.0;
-  // On the lower bounds first: most treelets cannot gain, and are known so without a query.
-  if (!(solve() < current - tolerance_)) return false;
-  if (index_) {
-    for (std::uint32_t s = 1; s < full; ++s)
-      if (std::popcount(s) > 1) ts.in_box[s] = index_->area_in(ts.box[s]);
-    if (!(solve() < current - tolerance_)) return false;
-  }
-  std::size_t next = 1;  // tl.inner[next]: the id the next inner node takes
-  const auto rebuild = [&](const auto& self, std::uint32_t s, std::uint32_t id) -> void {
-    t_.box[id] = ts.box[s];
-    own_[id] = ts.own[s];
-    in_box_[id] = ts.in_box[s];
-    if (ts.split[s] == 0) {
-      collapsed.push_back({id, distinct_refs(tl, s)});
-      t_.count[id] = std::uint32_t(collapsed.back().refs.size());
-    } else {
-      const std::array<std::uint32_t, 2> parts = {ts.split[s], s ^ ts.split[s]};
-      for (int c = 0; c < 2; ++c) {
-        std::uint32_t child = tl.leaves[std::countr_zero(parts[c])];
-        if (std::popcount(parts[c]) > 1) {
-          child = tl.inner[next++];
-          self(self, parts[c], child);
-        }
-        t_.child[id][c] = child;
-        t_.parent[child] = id;
-      }
-    }
-    term_[id] = index_ ? term(id) : 0.0;
-  };
-  rebuild(rebuild, full, root);
-  return true;
-}
-
-// Treelets of nodes of one height are disjoint (no one is the ancestor of another), so they are
-// rebuilt in parallel; a rebuild keeps its root's subtree the same set, so the heights taken at
-// the start keep them disjoint to the end. The same tree for any thread count.
-std::size_t Reinserter::treelet_round(int leaves) {
-  const std::vector<std::uint32_t> order = preorder(t_);
-  std::vector<std::uint32_t> height(t_.box.size(), 0);
-  std::vector<std::vector<std::uint32_t>> by_height;
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    if (t_.leaf(*it)) continue;
-    const auto [a, b] = t_.child[*it];
-    height[*it] = 1 + std::max(height[a], height[b]);
-    if (height[*it] >= by_height.size()) by_height.resize(height[*it] + 1);
-    by_height[height[*it]].push_back(*it);
-  }
-  tbb::enumerable_thread_specific<TreeletScratch> scratch;
-  std::size_t changed = 0;
-  for (std::size_t h = 2; h < by_height.size(); ++h) {
-    const std::vector<std::uint32_t>& roots = by_height[h];
-    std::vector<char> done(roots.size(), 0);
-    std::vector<std::vector<Collapsed>> collapsed(roots.size());
-    parallel_chunks(roots.size(), 8, [&](std::size_t b, std::size_t e) {
-      TreeletScratch& ts = scratch.local();
-      for (std::size_t i = b; i < e; ++i) done[i] = restructure(roots[i], leaves, ts, collapsed[i]);
-    });
-    changed += std::size_t(std::ranges::count(done, 1));
-    for (const std::vector<Collapsed>& list : collapsed)
-      for (const Collapsed& c : list) {
-        t_.first[c.node] = std::uint32_t(t_.refs.size());
-        t_.refs.insert(t_.refs.end(), c.refs.begin(), c.refs.end());
-      }
-  }
-  resum();
-  return changed;
 }
 
 void Reinserter::refit_up(std::uint32_t from) {
@@ -850,8 +502,11 @@ void Reinserter::batched_round(std::span<const std::uint32_t> nodes, Workspace& 
     todo = batch(todo, w, log, stop);
   }
 }
+}  // namespace reinsertion
 
-}  // namespace
+using reinsertion::Reinserter;
+using reinsertion::Scratch;
+using reinsertion::Workspace;
 
 ReinsertionResult optimize_reinsertion(
     const Bvh& bvh, const std::vector<Triangle>& triangles, const ReinsertionOptions& options,
@@ -877,7 +532,7 @@ ReinsertionResult optimize_reinsertion(
   bool out_of_time = false;
   const auto stop = [&] { return timed && (out_of_time = seconds() > options.time_limit); };
   const bool batched = options.schedule == OptSchedule::batched;
-  const std::size_t n = bvh.nodes.size();
+  const std::size_t n = opt.tree().box.size();
   Workspace workspace([n] { return Scratch(n); });
   for (int round = 1; round <= options.iterations && !out_of_time; ++round) {
     // A batch is made whole: the time is checked before it.

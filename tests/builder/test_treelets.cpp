@@ -1,7 +1,8 @@
 // Treelet restructuring inside the reinsertion optimiser (opt_treelet): on a tree small enough to
-// be one treelet it finds the best tree over the input's leaves, collapses included, as brute
-// force over every such tree finds it; elsewhere its trees are valid, never worse than their
-// input, its bookkeeping is the exact SAH and EPO, and the tree is the same for any thread count.
+// be one treelet it finds the best tree over the input's triangles, leaves collapsed, opened and
+// regrouped, as brute force over every such tree finds it; elsewhere its trees are valid, never
+// worse than their input, its bookkeeping is the exact SAH and EPO, and the tree is the same for
+// any thread count.
 
 #include <gtest/gtest.h>
 
@@ -105,25 +106,32 @@ std::vector<Triangle> six_triangles(std::uint64_t seed) {
   return t;
 }
 
-// The whole tree is one treelet of six leaves: restructuring it at the root is the best tree over
-// those leaves, leaves collapsed into leaves of two triangles included, so nothing is left for
-// reinsertion to gain and p is brute force's minimum over every such tree.
+// The whole tree is one treelet: restructuring it at the root finds the best tree over its six
+// triangles with leaves of at most two, as brute force over every such tree does, so nothing is
+// left for reinsertion to gain. From single-triangle leaves the treelet collapses them; from
+// leaves of two it opens them into their triangles and regroups those.
 TEST(Treelets, OneTreeletFindsTheBestTreeAsBruteForce) {
+  // A caterpillar of single-triangle leaves, far from the best; and three leaves of two.
+  const Tokens caterpillar = every_tree(0b111111, 1).back();
+  const Tokens pairs = {0b111111 << 1, (0b000011 << 1) | 1, 0b111100 << 1, (0b001100 << 1) | 1,
+                        (0b110000 << 1) | 1};
   for (std::uint64_t seed : {1, 2, 3})
     for (double alpha : {0.0, 0.5}) {
       const std::vector<Triangle> t = six_triangles(seed);
       double best = std::numeric_limits<double>::infinity();
       for (const Tokens& tree : every_tree(0b111111, 2))
         best = std::min(best, exact_p(to_bvh(tree, t), t, alpha));
-      // The input: a caterpillar of single-triangle leaves, far from the best.
-      const Bvh in = to_bvh(every_tree(0b111111, 1).back(), t);
-      ASSERT_TRUE(validate(in, t).empty());
-      const ReinsertionResult r = optimize_reinsertion(in, t, with_treelets(alpha, 8, 2));
-      const std::string what = std::to_string(seed) + " " + std::to_string(alpha);
-      EXPECT_TRUE(ran_treelets(r)) << what;
-      EXPECT_TRUE(validate(r.bvh, t).empty()) << what;
-      EXPECT_TRUE(near(exact_p(r.bvh, t, alpha), best))
-          << what << ": " << exact_p(r.bvh, t, alpha) << " against " << best;
+      for (const Tokens& input : {caterpillar, pairs}) {
+        const Bvh in = to_bvh(input, t);
+        ASSERT_TRUE(validate(in, t).empty());
+        const ReinsertionResult r = optimize_reinsertion(in, t, with_treelets(alpha, 8, 2));
+        const std::string what = std::to_string(seed) + " " + std::to_string(alpha) + " " +
+                                 std::to_string(input.size());
+        EXPECT_TRUE(ran_treelets(r)) << what;
+        EXPECT_TRUE(validate(r.bvh, t).empty()) << what;
+        EXPECT_TRUE(near(exact_p(r.bvh, t, alpha), best))
+            << what << ": " << exact_p(r.bvh, t, alpha) << " against " << best;
+      }
     }
 }
 
@@ -166,7 +174,8 @@ TEST(Treelets, GainOverReinsertionAlone) {
 }
 
 // Collapsing leaves merges the pieces of one triangle that spatial splits put into two leaves,
-// so references can only go down; and the tree is the same for any thread count.
+// so references can only go down, and opened leaves of clipped references keep every triangle
+// covered; the tree is the same for any thread count.
 TEST(Treelets, SameTreeForAnyThreadCountAndNoMoreReferences) {
   const auto t = make_builtin({"tilted", 6000, 2});
   const Bvh in = build(t, "sbvh", {});

@@ -186,7 +186,7 @@ class Reinserter {
   Plan plan(const Treelet& tl, const TreeletScratch& ts) const;
   std::optional<Plan> restructure(std::uint32_t root, int leaves, TreeletScratch& ts) const;
   void apply(const Plan& plan, std::uint32_t root);
-  std::vector<std::uint32_t> distinct_refs(const Treelet& tl, std::uint32_t s) const;
+  void distinct_refs(const Treelet& tl, std::uint32_t s, std::vector<std::uint32_t>& r) const;
 
   void reserve_ids();
 

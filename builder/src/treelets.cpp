@@ -63,30 +63,31 @@ Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
 struct Reinserter::TreeletScratch {
   static constexpr int kMaxLeaves = 8;
   std::array<Boxf, 1 << kMaxLeaves> box;
-  std::array<double, 1 << kMaxLeaves> own, in_box, cost;
+  std::array<double, 1 << kMaxLeaves> area, own, in_box, cost;
   std::array<std::uint32_t, 1 << kMaxLeaves> refs, split;
+  std::vector<std::uint32_t> triangles;  // distinct_refs' working memory
 };
 
-// The triangles of the treelet leaves in s, each once: the pieces of one triangle that spatial
-// splits put into two leaves become one reference again.
-std::vector<std::uint32_t> Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s) const {
-  std::vector<std::uint32_t> r;
+// The triangles of the treelet leaves in s, each once, into `r`: the pieces of one triangle that
+// spatial splits put into two leaves become one reference again.
+void Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s,
+                               std::vector<std::uint32_t>& r) const {
+  r.clear();
   for (; s; s &= s - 1) {
     const TreeletLeaf& l = tl.leaves[std::countr_zero(s)];
     if (l.ref != kNone)
       r.push_back(t_.refs[l.ref]);
-    else
+    else if (t_.leaf(l.node))
       r.insert(r.end(), t_.refs.begin() + t_.first[l.node],
                t_.refs.begin() + t_.first[l.node] + t_.count[l.node]);
   }
   std::ranges::sort(r);
   r.erase(std::unique(r.begin(), r.end()), r.end());
-  return r;
 }
 
 // C_n's weight in p of a node over subset s: A(B) in the SAH, Area((S \ Q(n)) ∩ B) in EPO.
 double Reinserter::weight(const TreeletScratch& ts, std::uint32_t s) const {
-  return p_scale_sah() * double(ts.box[s].area()) + p_scale_epo() * (ts.in_box[s] - ts.own[s]);
+  return p_scale_sah() * ts.area[s] + p_scale_epo() * (ts.in_box[s] - ts.own[s]);
 }
 
 // Every subset's box, Area(Q(n)) and references as a leaf (0: it cannot be one). Its
@@ -109,10 +110,24 @@ void Reinserter::subsets(const Treelet& tl, std::uint32_t root, TreeletScratch& 
   ts.box[full] = t_.box[root];
   ts.own[full] = own_[root];
   ts.in_box[full] = in_box_[root];
+  for (std::uint32_t s = 1; s <= full; ++s) ts.area[s] = double(ts.box[s].area());
+  // A subset's references are counted once per triangle only where the treelet has a triangle
+  // twice (pieces from spatial splits); most have none.
   const std::uint32_t max_leaf = std::uint32_t(o_.max_leaf);
-  for (std::uint32_t s = 1; s <= full; ++s)
-    if (std::popcount(s) > 1 && ts.refs[s] > 0)
-      ts.refs[s] = ts.refs[s] <= 2 * max_leaf ? std::uint32_t(distinct_refs(tl, s).size()) : 0;
+  distinct_refs(tl, full, ts.triangles);
+  std::uint32_t all = 0;
+  for (const TreeletLeaf& l : tl.leaves)
+    all += l.ref != kNone ? 1 : t_.leaf(l.node) ? t_.count[l.node] : 0;
+  const bool repeats = ts.triangles.size() < all;
+  for (std::uint32_t s = 1; s <= full; ++s) {
+    if (std::popcount(s) == 1 || ts.refs[s] == 0) continue;
+    if (ts.refs[s] > 2 * max_leaf) {
+      ts.refs[s] = 0;
+    } else if (repeats) {
+      distinct_refs(tl, s, ts.triangles);
+      ts.refs[s] = std::uint32_t(ts.triangles.size());
+    }
+  }
 }
 
 // The least p over every subset of k leaves: the cheapest split of s into two, or s as one leaf.
@@ -121,7 +136,7 @@ double Reinserter::solve(int k, TreeletScratch& ts) const {
   const double c_t = o_.cost.c_t, c_i = o_.cost.c_i;
   for (std::uint32_t s = 1; s <= full; ++s) {
     const std::uint32_t low = s & (~s + 1);
-    const double as_leaf = c_i * ts.refs[s] * weight(ts, s);
+    const double w = weight(ts, s), as_leaf = c_i * ts.refs[s] * w;
     if (s == low) {
       // A subtree stays as it is (its terms are not counted); a leaf, or a reference as a leaf
       // of its own, costs its term.
@@ -138,7 +153,7 @@ double Reinserter::solve(int k, TreeletScratch& ts) const {
         ts.split[s] = sub;
       }
     }
-    ts.cost[s] = best + c_t * weight(ts, s);
+    ts.cost[s] = best + c_t * w;
     if (ts.refs[s] && ts.refs[s] <= max_leaf && as_leaf < ts.cost[s]) {
       ts.cost[s] = as_leaf;
       ts.split[s] = 0;
@@ -172,8 +187,8 @@ Reinserter::Plan Reinserter::plan(const Treelet& tl, const TreeletScratch& ts) c
       return;
     }
     const bool leaf = std::popcount(s) == 1 || ts.split[s] == 0;
-    plan.nodes.push_back({kNone, ts.box[s], ts.own[s], ts.in_box[s],
-                          leaf ? distinct_refs(tl, s) : std::vector<std::uint32_t>(), leaf});
+    plan.nodes.push_back({kNone, ts.box[s], ts.own[s], ts.in_box[s], {}, leaf});
+    if (leaf) distinct_refs(tl, s, plan.nodes.back().refs);
     if (leaf) {
       // Whole leaves of the tree collapsed into this one leave their ids.
       for (std::uint32_t m = s; m; m &= m - 1) {

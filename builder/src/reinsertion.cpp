@@ -1,5 +1,7 @@
 #include "epobvh/builder/reinsertion.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -10,6 +12,7 @@
 #include <span>
 
 #include "epobvh/core/clip.h"
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "objective.h"
 #include "reinserter.h"
@@ -511,6 +514,11 @@ using reinsertion::Workspace;
 ReinsertionResult optimize_reinsertion(
     const Bvh& bvh, const std::vector<Triangle>& triangles, const ReinsertionOptions& options,
     const std::function<void(const ReinsertionRound&)>& progress) {
+  if (options.treelet != 0 && (options.treelet < 3 || options.treelet > 8))
+    throw InputError(
+        fmt::format("reinsertion: treelet {} (must be 0, none, or in [3, 8])", options.treelet));
+  if (options.treelet != 0 && options.max_leaf < 1)
+    throw InputError("reinsertion: treelets need a largest leaf of at least 1 reference");
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -544,6 +552,8 @@ ReinsertionResult optimize_reinsertion(
     const bool exhausted = ranked.size() <= slice * batch;
     if (exhausted && options.treelet == 0) break;
     log.treelets = options.treelet > 0 && (exhausted || round == options.iterations);
+    // A treelet round is made whole: the time is checked before it.
+    if (log.treelets && stop()) break;
     std::optional<Reinserter> before;
     if (measuring) before = opt;
     const std::span<const std::uint32_t> nodes(

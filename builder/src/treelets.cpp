@@ -2,6 +2,7 @@
 #include <bit>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "epobvh/core/clip.h"
 #include "epobvh/core/parallel.h"
@@ -233,6 +234,8 @@ void Reinserter::apply(const Plan& plan, std::uint32_t root) {
   std::size_t pos = 0, next = 0;
   const auto take = [&] {
     if (next < plan.ids.size()) return plan.ids[next++];
+    // reserve_ids() keeps an id for every node a tree of the references can have.
+    if (free_.empty()) throw std::logic_error("treelets: out of node ids");
     const std::uint32_t id = free_.back();
     free_.pop_back();
     return id;

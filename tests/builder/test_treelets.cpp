@@ -16,6 +16,7 @@
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/reinsertion.h"
 #include "epobvh/core/builtin_scenes.h"
+#include "epobvh/core/error.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/splitmix.h"
 #include "epobvh/core/validate.h"
@@ -125,8 +126,8 @@ TEST(Treelets, OneTreeletFindsTheBestTreeAsBruteForce) {
         const Bvh in = to_bvh(input, t);
         ASSERT_TRUE(validate(in, t).empty());
         const ReinsertionResult r = optimize_reinsertion(in, t, with_treelets(alpha, 8, 2));
-        const std::string what = std::to_string(seed) + " " + std::to_string(alpha) + " " +
-                                 std::to_string(input.size());
+        const std::string what =
+            std::to_string(seed) + " " + std::to_string(alpha) + " " + std::to_string(input.size());
         EXPECT_TRUE(ran_treelets(r)) << what;
         EXPECT_TRUE(validate(r.bvh, t).empty()) << what;
         EXPECT_TRUE(near(exact_p(r.bvh, t, alpha), best))
@@ -158,6 +159,15 @@ TEST(Treelets, ValidNeverWorseAndBookkeepingExact) {
       }
     }
   }
+}
+
+// A treelet size the dynamic programme cannot hold is refused, not run.
+TEST(Treelets, SizeOutOfRangeIsRefused) {
+  const auto t = make_builtin({"room", 500, 1});
+  const Bvh in = build(t, "sah", {});
+  for (int leaves : {1, 2, 9})
+    EXPECT_THROW(optimize_reinsertion(in, t, with_treelets(0.5, leaves)), InputError) << leaves;
+  EXPECT_THROW(optimize_reinsertion(in, t, with_treelets(0.5, 7, 0)), InputError);
 }
 
 // Treelets find what reinsertion alone does not: the same rounds end lower with them.

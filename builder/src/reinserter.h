@@ -18,8 +18,8 @@ namespace epobvh::reinsertion {
 
 constexpr std::uint32_t kNone = UINT32_MAX;
 
-// The tree with parent links. Node ids are the input's indices; a move reuses P's id for N. A
-// treelet that collapses leaves into one appends the new leaf's references to refs.
+// The tree with parent links. Node ids are the input's indices; a move reuses P's id for N. The
+// leaves a treelet makes append their references to refs.
 struct Tree {
   std::vector<Boxf> box;
   std::vector<std::array<std::uint32_t, 2>> child;
@@ -110,8 +110,8 @@ class Reinserter {
   void batched_round(std::span<const std::uint32_t> nodes, Workspace& w, ReinsertionRound& log,
                      const std::function<bool()>& stop);
   // Treelet restructuring (Karras and Aila 2013) under p: every inner node, lowest first, is the
-  // root of a treelet of up to `leaves` subtrees, rearranged into the topology of least p; the
-  // treelets changed.
+  // root of a treelet of up to `leaves` subtrees and opened leaves' references, rebuilt in its
+  // topology of least p; the treelets changed.
   std::size_t treelet_round(int leaves);
   // The nodes to move in a round: the largest terms of p first.
   std::vector<std::uint32_t> costliest(std::size_t k) const;

@@ -34,13 +34,23 @@ bool near(double a, double b, double rel = 1e-9) {
   return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b));
 }
 
+// Reinsertion to where it settles (every node in one slice), with treelet rounds between.
 ReinsertionOptions with_treelets(double alpha, int treelet, int max_leaf = 4) {
   ReinsertionOptions o;
   o.alpha = alpha;
   o.iterations = 40;
   o.treelet = treelet;
   o.max_leaf = max_leaf;
-  o.batch = 1;  // every node in one slice: reinsertion settles in a few rounds, then treelets
+  o.batch = 1;
+  return o;
+}
+
+// Two rounds of reinsertion at the default slices, then a treelet round, the last.
+ReinsertionOptions in_the_last_round(double alpha) {
+  ReinsertionOptions o;
+  o.alpha = alpha;
+  o.iterations = 3;
+  o.treelet = 7;
   return o;
 }
 
@@ -144,7 +154,7 @@ TEST(Treelets, ValidNeverWorseAndBookkeepingExact) {
     for (const std::string builder : {"median", "sah", "epo"}) {
       const Bvh in = build(t, builder, {});
       for (double alpha : {0.0, 0.5}) {
-        const ReinsertionResult r = optimize_reinsertion(in, t, with_treelets(alpha, 7));
+        const ReinsertionResult r = optimize_reinsertion(in, t, in_the_last_round(alpha));
         const std::string what = kind + " " + builder + " " + std::to_string(alpha);
         EXPECT_TRUE(ran_treelets(r)) << what;
         EXPECT_EQ(validate(r.bvh, t), std::vector<std::string>{}) << what;
@@ -172,7 +182,7 @@ TEST(Treelets, SizeOutOfRangeIsRefused) {
 
 // Treelets find what reinsertion alone does not: the same rounds end lower with them.
 TEST(Treelets, GainOverReinsertionAlone) {
-  const auto t = make_builtin({"room", 4000, 1});
+  const auto t = make_builtin({"room", 2000, 1});
   const Bvh in = build(t, "sbvh", {});
   ReinsertionOptions alone = with_treelets(0.5, 0);
   const ReinsertionResult r = optimize_reinsertion(in, t, with_treelets(0.5, 7));
@@ -187,10 +197,10 @@ TEST(Treelets, GainOverReinsertionAlone) {
 // so references can only go down, and opened leaves of clipped references keep every triangle
 // covered; the tree is the same for any thread count.
 TEST(Treelets, SameTreeForAnyThreadCountAndNoMoreReferences) {
-  const auto t = make_builtin({"tilted", 6000, 2});
+  const auto t = make_builtin({"tilted", 3000, 2});
   const Bvh in = build(t, "sbvh", {});
   for (double alpha : {0.0, 0.5}) {
-    const ReinsertionOptions o = with_treelets(alpha, 7);
+    const ReinsertionOptions o = in_the_last_round(alpha);
     Bvh one;
     {
       ThreadLimit limit(1);

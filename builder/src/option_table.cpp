@@ -261,8 +261,8 @@ std::vector<BuildOption> rows() {
              "Bittner 2018)"),
       integer("opt_treelet", &O::opt_treelet, {3, 8, false, "none"}, optimized,
               "when reinsertion gains no more and in the last round, rebuild the treelet of this "
-              "many subtrees below every inner node in its topology of least p, leaves collapsed "
-              "where cheaper (Karras and Aila 2013)"),
+              "many subtrees and references below every inner node in its topology of least p, "
+              "references regrouped into leaves where cheaper (Karras and Aila 2013)"),
       width_row(integer("width", &O::width, {2, 8}, all,
                         "2: the binary tree; 4 or 8: it collapsed into a BVH4 or BVH8 by the "
                         "SAH-optimal programme of Ylitie et al. 2017")),

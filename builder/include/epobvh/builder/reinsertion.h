@@ -9,8 +9,9 @@
 // (SurfaceIndex). docs/builder.md has the details.
 //
 // With `treelet`, treelet restructuring (Karras and Aila 2013) under the same p takes over when
-// reinsertion gains no more: small treelets rebuilt in their best topology, leaves collapsed
-// where that is cheaper (docs/builder.md, "Treelets").
+// reinsertion gains no more: small treelets of subtrees and of the references of the leaves they
+// open rebuilt in their best topology, references regrouped into leaves where that is cheaper
+// (docs/builder.md, "Treelets").
 //
 // The moves are made one after another in a fixed order (OptSchedule::sequential), or in batches
 // (OptSchedule::batched, Meister and Bittner 2018): every node of a round is given its best move
@@ -49,8 +50,8 @@ struct ReinsertionOptions {
   double min_gain = 1e-3;
   // Treelet restructuring (Karras and Aila 2013) under p, 0: none. When reinsertion has gained
   // little on every slice, and in the last round, a round rebuilds the treelet of up to this many
-  // subtrees (3 to 8) below every inner node in its best topology, in which leaves may be
-  // collapsed into leaves of at most max_leaf references; if that gains, reinsertion starts
+  // subtrees and opened leaves' references (3 to 8) below every inner node in its best topology,
+  // references regrouped into leaves of at most max_leaf; if that gains, reinsertion starts
   // again from the costliest slice.
   int treelet = 0;
   int max_leaf = 4;

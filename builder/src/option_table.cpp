@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "epobvh/builder/build.h"
+#include "epobvh/builder/reinsertion.h"
 #include "epobvh/core/error.h"
 
 namespace epobvh {
@@ -259,7 +260,8 @@ std::vector<BuildOption> rows() {
              "sequential: moves one after another; batched: each round's best moves searched in "
              "parallel on the same tree, the non-conflicting ones made together (Meister and "
              "Bittner 2018)"),
-      integer("opt_treelet", &O::opt_treelet, {3, 8, false, "none"}, optimized,
+      integer("opt_treelet", &O::opt_treelet, {kMinTreeletLeaves, kMaxTreeletLeaves, false, "none"},
+              optimized,
               "when reinsertion gains no more and in the last round, rebuild the treelet of this "
               "many subtrees and references below every inner node in its topology of least p, "
               "references regrouped into leaves where cheaper (Karras and Aila 2013)"),

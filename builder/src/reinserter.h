@@ -185,7 +185,7 @@ class Reinserter {
   double replaced(const Treelet& tl) const;
   Plan plan(const Treelet& tl, const TreeletScratch& ts) const;
   std::optional<Plan> restructure(std::uint32_t root, int leaves, TreeletScratch& ts) const;
-  void apply(const Plan& plan, std::uint32_t root);
+  void apply_plan(const Plan& plan, std::uint32_t root);
   void distinct_refs(const Treelet& tl, std::uint32_t s, std::vector<std::uint32_t>& r) const;
 
   void reserve_ids();

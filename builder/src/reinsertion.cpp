@@ -514,9 +514,10 @@ using reinsertion::Workspace;
 ReinsertionResult optimize_reinsertion(
     const Bvh& bvh, const std::vector<Triangle>& triangles, const ReinsertionOptions& options,
     const std::function<void(const ReinsertionRound&)>& progress) {
-  if (options.treelet != 0 && (options.treelet < 3 || options.treelet > 8))
-    throw InputError(
-        fmt::format("reinsertion: treelet {} (must be 0, none, or in [3, 8])", options.treelet));
+  if (options.treelet != 0 &&
+      (options.treelet < kMinTreeletLeaves || options.treelet > kMaxTreeletLeaves))
+    throw InputError(fmt::format("reinsertion: treelet {} (must be 0, none, or in [{}, {}])",
+                                 options.treelet, kMinTreeletLeaves, kMaxTreeletLeaves));
   if (options.treelet != 0 && options.max_leaf < 1)
     throw InputError("reinsertion: treelets need a largest leaf of at least 1 reference");
   using Clock = std::chrono::steady_clock;

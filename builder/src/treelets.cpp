@@ -62,10 +62,9 @@ Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
 // Area(Q(n)), Area(S ∩ B), its references if it were a leaf (0: it cannot be one), the least p of
 // a subtree over them, and its best first child (0: a leaf).
 struct Reinserter::TreeletScratch {
-  static constexpr int kMaxLeaves = 8;
-  std::array<Boxf, 1 << kMaxLeaves> box;
-  std::array<double, 1 << kMaxLeaves> area, own, in_box, cost;
-  std::array<std::uint32_t, 1 << kMaxLeaves> refs, split;
+  std::array<Boxf, 1 << kMaxTreeletLeaves> box;
+  std::array<double, 1 << kMaxTreeletLeaves> area, own, in_box, cost;
+  std::array<std::uint32_t, 1 << kMaxTreeletLeaves> refs, split;
   std::vector<std::uint32_t> triangles;  // distinct_refs' working memory
 };
 
@@ -230,7 +229,7 @@ std::optional<Reinserter::Plan> Reinserter::restructure(std::uint32_t root, int 
 
 // A plan made into nodes: the root keeps its id, the others take the plan's ids, then the free
 // ones; the ids left over are free.
-void Reinserter::apply(const Plan& plan, std::uint32_t root) {
+void Reinserter::apply_plan(const Plan& plan, std::uint32_t root) {
   std::size_t pos = 0, next = 0;
   const auto take = [&] {
     if (next < plan.ids.size()) return plan.ids[next++];
@@ -291,7 +290,7 @@ std::size_t Reinserter::treelet_round(int leaves) {
     });
     for (std::size_t i = 0; i < roots.size(); ++i)
       if (plans[i]) {
-        apply(*plans[i], roots[i]);
+        apply_plan(*plans[i], roots[i]);
         ++changed;
       }
   }

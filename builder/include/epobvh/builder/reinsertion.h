@@ -33,6 +33,9 @@
 
 namespace epobvh {
 
+// The largest treelet: its dynamic programme holds 2^8 subsets.
+inline constexpr int kMinTreeletLeaves = 3, kMaxTreeletLeaves = 8;
+
 struct ReinsertionOptions {
   CostConstants cost;
   double alpha = 0.5;  // 0: the SAH alone, with no EPO work at all

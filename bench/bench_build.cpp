@@ -23,6 +23,7 @@
 #include "bench_config.h"
 #include "epobvh/builder/build.h"
 #include "epobvh/core/error.h"
+#include "epobvh/core/huge_pages.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/sah.h"
 
@@ -106,6 +107,7 @@ const Result& of(const std::vector<Config>& c, const std::vector<Result>& r,
 }  // namespace
 
 int main(int argc, char** argv) try {
+  epobvh::use_huge_pages(argv);
   const Args args = parse(argc, argv);
   std::vector<std::string> scenes = {"bunny", "sibenik", "conference", "sponza_dabrovic"};
   if (args.sanmiguel) scenes.push_back("sanmiguel_partial");

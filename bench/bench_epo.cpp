@@ -18,6 +18,7 @@
 
 #include "bench_cli.h"
 #include "epobvh/builder/build.h"
+#include "epobvh/core/huge_pages.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/epo.h"
@@ -93,6 +94,7 @@ void run(const std::string& dir, const std::string& name, bool high, int repeat)
 }  // namespace
 
 int main(int argc, char** argv) {
+  epobvh::use_huge_pages(argv);
   const char* env = std::getenv("EPOBVH_SCENES");
   std::string dir = env ? env : "../shared/scenes";
   bool high = false;

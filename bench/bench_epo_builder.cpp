@@ -27,6 +27,7 @@
 #include "epobvh/builder/option_table.h"
 #include "epobvh/builder/sah_builders.h"
 #include "epobvh/core/error.h"
+#include "epobvh/core/huge_pages.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/epo.h"
@@ -92,9 +93,12 @@ void bench_scene(const std::string& spec, const Args& a) {
     EpoBuildStats stats;
     SpatialBuildStats spatial;
     const auto t0 = std::chrono::steady_clock::now();
-    const Bvh bvh = builder == "epo"    ? build_epo(tris, o, stats)
-                    : builder == "sbvh" ? build_sbvh(tris, o, &spatial)
-                                        : build(tris, builder, o);
+    // The builders' own functions give their statistics; refine() adds what build() would.
+    const Bvh recursion = builder == "epo"    ? build_epo(tris, o, stats)
+                          : builder == "sbvh" ? build_sbvh(tris, o, &spatial)
+                                              : Bvh{};
+    const Bvh bvh =
+        recursion.nodes.empty() ? build(tris, builder, o) : refine(recursion, tris, builder, o);
     const double build_s = seconds_since(t0);
     if (builder == "epo") spatial = {stats.builds, stats.spatial_price};
     const EpoResult e = epo(bvh, tris);
@@ -103,8 +107,10 @@ void bench_scene(const std::string& spec, const Args& a) {
     for (std::size_t i = 0; i < sets.size(); ++i)
       cost[i] = ray_stats(sets[i], trace(tree, sets[i]), o.cost).mean_cost;
     if (config == "embree-high") high_diffuse = cost[0];
-    const std::string estimate =
-        builder == "epo" ? fmt::format("{:.3f}", stats.estimated_epo) : std::string("-");
+    // The estimate is of the recursion's tree: shown where that is the tree measured.
+    const std::string estimate = builder == "epo" && bvh == recursion
+                                     ? fmt::format("{:.3f}", stats.estimated_epo)
+                                     : std::string("-");
     const std::string ratio =
         high_diffuse > 0 ? fmt::format("{:.3f}", cost[0] / high_diffuse) : std::string("-");
     const std::string builds = spatial.builds > 1 ? fmt::format(" ({} builds, price {:.3g})",
@@ -122,6 +128,7 @@ void bench_scene(const std::string& spec, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  epobvh::use_huge_pages(argv);
   const Args a = parse(argc, argv);
   if (!bench::configs_valid(a.configs, "bench_epo_builder")) return 2;
   std::printf(

@@ -20,6 +20,7 @@
 
 #include "bench_cli.h"
 #include "epobvh/builder/build.h"
+#include "epobvh/core/huge_pages.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/embree_reference.h"
@@ -117,6 +118,7 @@ void bench_scene(const std::string& spec, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  epobvh::use_huge_pages(argv);
   const Args a = parse(argc, argv);
   std::printf(
       "threads %d, %llu rays per type, best of %d; tree: embree-medium (c_t 1.2, c_i 1, "

@@ -20,6 +20,7 @@
 #include "epobvh/builder/build.h"
 #include "epobvh/builder/collapse.h"
 #include "epobvh/core/error.h"
+#include "epobvh/core/huge_pages.h"
 #include "epobvh/core/parallel.h"
 #include "epobvh/core/scene_io.h"
 #include "epobvh/metrics/epo.h"
@@ -118,6 +119,7 @@ void bench_scene(const std::string& spec, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  epobvh::use_huge_pages(argv);
   const Args a = parse(argc, argv);
   if (!bench::configs_valid(a.configs, "bench_wide")) return 2;
   std::printf(

@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "epobvh/core/error.h"
+#include "epobvh/core/huge_pages.h"
 
 namespace {
 
@@ -53,6 +54,7 @@ int parse_error(const CLI::App& app, const CLI::ParseError& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  epobvh::use_huge_pages(argv);
   CLI::App app{"epobvh: EPO-aware BVH builders and metrics (see docs/ and `epobvh CMD --help`)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "epobvh 0.1.0");

@@ -23,7 +23,14 @@ function(epobvh_add_test_suite name)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
+# A program that runs use_huge_pages() and reports what it did (tests/core/test_huge_pages.cpp).
+add_executable(huge_pages_probe probes/huge_pages_probe.cpp)
+target_link_libraries(huge_pages_probe PRIVATE epobvh::core)
+
 epobvh_add_test_suite(core epobvh::core epobvh::builder epobvh::metrics fmt::fmt ZLIB::ZLIB)
+target_compile_definitions(test_core PRIVATE
+  EPOBVH_HUGE_PAGES_PROBE="$<TARGET_FILE:huge_pages_probe>")
+add_dependencies(test_core huge_pages_probe)
 epobvh_add_test_suite(builder epobvh::builder epobvh::metrics fmt::fmt)
 epobvh_add_test_suite(metrics epobvh::builder epobvh::metrics fmt::fmt embree)
 epobvh_add_test_suite(fit epobvh::fit fmt::fmt)

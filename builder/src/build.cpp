@@ -112,6 +112,17 @@ void check(const std::vector<Triangle>& triangles) {
             i, point_text(v), kMaxSceneCoordinate));
 }
 
+Bvh refine(Bvh bvh, const std::vector<Triangle>& triangles, std::string_view builder,
+           const BuildOptions& o) {
+  const BuilderName name = split_builder_name(builder);
+  const BuildOption& final_treelet = *find_build_option("final_treelet");
+  if (o.final_treelet > 0 && final_treelet.used_by(name.base) &&
+      final_treelet.matters(name.base, o))
+    bvh = final_treelet_round(bvh, triangles, o.cost, o.final_treelet, o.max_leaf);
+  if (!name.optimized) return bvh;
+  return optimize_reinsertion(bvh, triangles, reinsertion_options(o)).bvh;
+}
+
 Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,
           const BuildOptions& options) {
   check(options);
@@ -120,9 +131,7 @@ Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,
   for (const Entry& e : registry()) {
     if (e.info.name != name.base) continue;
     ThreadLimit limit(options.threads);
-    Bvh bvh = e.fn(triangles, options);
-    if (!name.optimized) return bvh;
-    return optimize_reinsertion(bvh, triangles, reinsertion_options(options)).bvh;
+    return refine(e.fn(triangles, options), triangles, builder, options);
   }
   throw InputError(fmt::format("unknown builder '{}'; valid builders: {}", builder, names()));
 }

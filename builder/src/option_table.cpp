@@ -204,6 +204,12 @@ std::vector<BuildOption> rows() {
       when(spatial, flag("no_unsplit", negated(&O::spatial_unsplit), spatial_users,
                          "no SBVH reference unsplitting: a straddling reference always goes to "
                          "both sides")),
+      when(spatial,
+           integer("final_treelet", &O::final_treelet,
+                   {kMinTreeletLeaves, kMaxTreeletLeaves, false, "none"}, spatial_users,
+                   "with spatial splits, the tree ends with one round of treelet restructuring "
+                   "under the SAH (Karras and Aila 2013): the treelet of this many subtrees and "
+                   "references below every inner node rebuilt in its best topology")),
       when(epo_cost,
            number("presplit_budget", &O::presplit_budget, {0, 4}, epo,
                   "pre-split triangles up to this many extra references, as a fraction of the "

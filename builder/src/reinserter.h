@@ -32,7 +32,13 @@ struct Tree {
   std::uint32_t sibling(std::uint32_t n) const { return child[parent[n]][1 - slot(n)]; }
 };
 
-Tree to_tree(const Bvh& bvh);
+// With room for `spare` more nodes.
+Tree to_tree(const Bvh& bvh, std::size_t spare = 0);
+// The room the tree's arrays keep for the nodes treelets add: they rarely add many, and the
+// arrays are then not moved while they do.
+inline std::size_t spare_ids(const Bvh& bvh, const ReinsertionOptions& o) {
+  return o.treelet > 0 ? bvh.nodes.size() / 16 : 0;
+}
 std::vector<std::uint32_t> preorder(const Tree& t);
 // Depth-first, children side by side: the layout of core/bvh.h. `ids` receives the tree's node
 // id of every slot.
@@ -167,19 +173,19 @@ class Reinserter {
   // A treelet's new topology in preorder: kept subtrees, new inner nodes and new leaves.
   struct PlanNode {
     std::uint32_t kept = kNone;  // a subtree placed as it is
-    Boxf box;
+    Boxf box = {};
     double own = 0, in_box = 0;
-    std::vector<std::uint32_t> refs;  // a new leaf's
+    std::uint32_t first = 0, count = 0;  // a new leaf's references: Plan::refs[first, +count)
     bool leaf = false;
   };
   struct Plan {
     std::vector<PlanNode> nodes;
+    std::vector<std::uint32_t> refs;
     std::vector<std::uint32_t> ids;  // the ids the rebuilt nodes may take
   };
   struct TreeletScratch;
-  Treelet treelet(std::uint32_t root, int leaves) const;
+  void treelet(std::uint32_t root, int leaves, Treelet& tl) const;
   TreeletLeaf piece(std::uint32_t leaf, std::uint32_t ref) const;
-  double weight(const TreeletScratch& ts, std::uint32_t s) const;
   void subsets(const Treelet& tl, std::uint32_t root, TreeletScratch& ts) const;
   double solve(int k, TreeletScratch& ts) const;
   double replaced(const Treelet& tl) const;
@@ -187,8 +193,10 @@ class Reinserter {
   std::optional<Plan> restructure(std::uint32_t root, int leaves, TreeletScratch& ts) const;
   void apply_plan(const Plan& plan, std::uint32_t root);
   void distinct_refs(const Treelet& tl, std::uint32_t s, std::vector<std::uint32_t>& r) const;
+  void distinct_counts(const Treelet& tl, TreeletScratch& ts) const;
 
-  void reserve_ids();
+  void reserve_ids(std::size_t more);  // of own_, in_box_ and term_
+  std::uint32_t new_id();
 
   void refit_up(std::uint32_t from);
   void detach(std::uint32_t x);
@@ -222,7 +230,7 @@ class Reinserter {
   const std::vector<Triangle>* triangles_;
   ReinsertionOptions o_;
   Tree t_;
-  std::vector<std::uint32_t> free_;  // ids of no node, for treelets that need more than theirs
+  std::vector<std::uint32_t> free_;  // ids treelets left without a node, taken before new ones
   std::vector<double> own_;          // sum of the areas of the reference pieces below each node
   std::vector<double> in_box_;       // Area(S ∩ B_n) of the current box
   std::vector<double> term_;         // C_n (Area(S ∩ B_n) - own_[n]), unnormalised EPO term

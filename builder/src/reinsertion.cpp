@@ -21,9 +21,14 @@ namespace epobvh {
 
 namespace reinsertion {
 
-Tree to_tree(const Bvh& bvh) {
+Tree to_tree(const Bvh& bvh, std::size_t spare) {
   Tree t;
   const std::size_t n = bvh.nodes.size();
+  t.box.reserve(n + spare);
+  t.child.reserve(n + spare);
+  t.parent.reserve(n + spare);
+  t.first.reserve(n + spare);
+  t.count.reserve(n + spare);
   t.box.resize(n);
   t.child.assign(n, {kNone, kNone});
   t.parent.assign(n, kNone);
@@ -88,8 +93,9 @@ Bvh to_bvh(const Tree& t, const Bvh& input, std::vector<std::uint32_t>& ids) {
 Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
                        const SurfaceIndex* index, const std::vector<double>& in_box,
                        const ReinsertionOptions& o)
-    : index_(index), triangles_(&triangles), o_(o), t_(to_tree(bvh)) {
+    : index_(index), triangles_(&triangles), o_(o), t_(to_tree(bvh, spare_ids(bvh, o))) {
   const std::size_t n = t_.box.size();
+  reserve_ids(spare_ids(bvh, o));
   own_.assign(n, 0.0);
   in_box_.assign(n, 0.0);
   term_.assign(n, 0.0);
@@ -97,7 +103,9 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const std::uint32_t i = *it;
     if (t_.leaf(i)) {
-      // A reference's piece: the whole triangle, or the part in a clipped leaf box.
+      // A reference's piece: the whole triangle, or the part in a clipped leaf box. Only EPO
+      // reads Area(Q(n)).
+      if (!index_) continue;
       for (std::uint32_t r = t_.first[i]; r < t_.first[i] + t_.count[i]; ++r) {
         const Triangle& tri = triangles[bvh.refs[r]];
         own_[i] += holds(t_.box[i], tri) ? tri.area() : clipped_area(tri, Boxd(t_.box[i]));
@@ -120,22 +128,28 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
   resum();
   root_area_ = area(t_.root);
   tolerance_ = 1e-12 * std::abs(tracked().p);
-  if (o_.treelet > 0) reserve_ids();
 }
 
-// Treelets that open leaves make more nodes than they had; a tree of R references has at most
-// 2R - 1 nodes, and the ids no node has are kept free.
-void Reinserter::reserve_ids() {
-  const std::size_t n = t_.box.size(), capacity = std::max(n, 2 * t_.refs.size());
-  for (std::size_t id = capacity; id-- > n;) free_.push_back(std::uint32_t(id));
-  t_.box.resize(capacity);
-  t_.child.resize(capacity, {kNone, kNone});
-  t_.parent.resize(capacity, kNone);
-  t_.first.resize(capacity, 0);
-  t_.count.resize(capacity, 0);
-  own_.resize(capacity, 0.0);
-  in_box_.resize(capacity, 0.0);
-  term_.resize(capacity, 0.0);
+// Room for `more` ids without moving the arrays.
+void Reinserter::reserve_ids(std::size_t more) {
+  const std::size_t n = t_.box.size() + more;
+  own_.reserve(n);
+  in_box_.reserve(n);
+  term_.reserve(n);
+}
+
+// Treelets that open leaves may make more nodes than they had: an id no node has yet.
+std::uint32_t Reinserter::new_id() {
+  const auto id = std::uint32_t(t_.box.size());
+  t_.box.emplace_back();
+  t_.child.push_back({kNone, kNone});
+  t_.parent.push_back(kNone);
+  t_.first.push_back(0);
+  t_.count.push_back(0);
+  own_.push_back(0.0);
+  in_box_.push_back(0.0);
+  term_.push_back(0.0);
+  return id;
 }
 
 // The sums in a fixed order: the same bits however the terms came about.
@@ -541,27 +555,34 @@ ReinsertionResult optimize_reinsertion(
   bool out_of_time = false;
   const auto stop = [&] { return timed && (out_of_time = seconds() > options.time_limit); };
   const bool batched = options.schedule == OptSchedule::batched;
-  const std::size_t n = opt.tree().box.size();
-  Workspace workspace([n] { return Scratch(n); });
+  // Sized for the tree's ids, which treelets may add to.
+  std::size_t id_count = opt.tree().box.size();
+  Workspace workspace([&id_count] { return Scratch(id_count); });
   for (int round = 1; round <= options.iterations && !out_of_time; ++round) {
     // A batch is made whole: the time is checked before it.
     if (batched && stop()) break;
-    const std::vector<std::uint32_t> ranked = opt.costliest((slice + 1) * batch);
     ReinsertionRound log;
     log.round = round;
     // Treelets when reinsertion has gained little on every slice, and in the last round.
-    const bool exhausted = ranked.size() <= slice * batch;
+    const bool last_treelets = options.treelet > 0 && round == options.iterations;
+    const std::vector<std::uint32_t> ranked =
+        last_treelets ? std::vector<std::uint32_t>() : opt.costliest((slice + 1) * batch);
+    const bool exhausted = !last_treelets && ranked.size() <= slice * batch;
     if (exhausted && options.treelet == 0) break;
-    log.treelets = options.treelet > 0 && (exhausted || round == options.iterations);
+    log.treelets = last_treelets || (options.treelet > 0 && exhausted);
     // A treelet round is made whole: the time is checked before it.
     if (log.treelets && stop()) break;
     std::optional<Reinserter> before;
     if (measuring) before = opt;
     const std::span<const std::uint32_t> nodes(
         ranked.begin() + std::min(slice * batch, ranked.size()), ranked.end());
-    if (log.treelets)
+    if (log.treelets) {
       log.moves = opt.treelet_round(options.treelet);
-    else if (batched)
+      if (opt.tree().box.size() > id_count) {
+        id_count = opt.tree().box.size();
+        workspace.clear();
+      }
+    } else if (batched)
       opt.batched_round(nodes, workspace, log, stop);
     else
       log.moves = opt.sequential_round(nodes, workspace.local(), stop);
@@ -599,6 +620,17 @@ ReinsertionResult optimize_reinsertion(
     r.kept_input = true;
   }
   return r;
+}
+
+Bvh final_treelet_round(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                        const CostConstants& cost, int leaves, int max_leaf) {
+  ReinsertionOptions r;
+  r.cost = cost;
+  r.alpha = 0;
+  r.iterations = 1;
+  r.treelet = leaves;
+  r.max_leaf = max_leaf;
+  return optimize_reinsertion(bvh, triangles, r).bvh;
 }
 
 ReinsertionOptions reinsertion_options(const BuildOptions& o) {

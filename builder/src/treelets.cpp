@@ -2,7 +2,6 @@
 #include <bit>
 #include <limits>
 #include <optional>
-#include <stdexcept>
 
 #include "epobvh/core/clip.h"
 #include "epobvh/core/parallel.h"
@@ -10,6 +9,11 @@
 #include "reinserter.h"
 
 namespace epobvh::reinsertion {
+
+namespace {
+// Whether subset s (nonzero) is one treelet leaf: std::popcount is a library call without -mpopcnt.
+bool one_leaf(std::uint32_t s) { return (s & (s - 1)) == 0; }
+}  // namespace
 
 // The part of reference `ref` in leaf `leaf`: its box and area (the whole triangle, or the part
 // in a clipped leaf box).
@@ -25,9 +29,11 @@ Reinserter::TreeletLeaf Reinserter::piece(std::uint32_t leaf, std::uint32_t ref)
 // largest area (ties: the smaller id) that is an inner node replaced by its children, or a leaf
 // of the tree opened into its references where they fit (Karras and Aila 2013, whose leaves are
 // single triangles).
-Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
+void Reinserter::treelet(std::uint32_t root, int leaves, Treelet& tl) const {
   const auto whole = [&](std::uint32_t n) { return TreeletLeaf{n, kNone, t_.box[n], own_[n]}; };
-  Treelet tl{{whole(t_.child[root][0]), whole(t_.child[root][1])}, {root}, {}};
+  tl.leaves = {whole(t_.child[root][0]), whole(t_.child[root][1])};
+  tl.inner = {root};
+  tl.opened.clear();
   // An inner node adds one leaf, a leaf of the tree opened one less than its references.
   const auto expandable = [&](const TreeletLeaf& l) {
     const int room = leaves - int(tl.leaves.size());
@@ -55,7 +61,6 @@ Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
       tl.leaves.push_back(whole(t_.child[n][1]));
     }
   }
-  return tl;
 }
 
 // Per subset s of a treelet's leaves (bit i: leaf i), the node that would hold them: its box,
@@ -63,16 +68,18 @@ Reinserter::Treelet Reinserter::treelet(std::uint32_t root, int leaves) const {
 // a subtree over them, and its best first child (0: a leaf).
 struct Reinserter::TreeletScratch {
   std::array<Boxf, 1 << kMaxTreeletLeaves> box;
-  std::array<double, 1 << kMaxTreeletLeaves> area, own, in_box, cost;
+  std::array<double, 1 << kMaxTreeletLeaves> area, own, in_box, weight, cost;
   std::array<std::uint32_t, 1 << kMaxTreeletLeaves> refs, split;
-  std::vector<std::uint32_t> triangles;  // distinct_refs' working memory
+  std::array<std::uint64_t, 1 << kMaxTreeletLeaves> mask;  // the subset's distinct triangles
+  std::vector<std::uint32_t> triangles;                    // the treelet's distinct triangles
+  Treelet treelet;
 };
 
-// The triangles of the treelet leaves in s, each once, into `r`: the pieces of one triangle that
-// spatial splits put into two leaves become one reference again.
+// The triangles of the treelet leaves in s, each once, appended to `r`: the pieces of one
+// triangle that spatial splits put into two leaves become one reference again.
 void Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s,
                                std::vector<std::uint32_t>& r) const {
-  r.clear();
+  const auto from = std::ptrdiff_t(r.size());
   for (; s; s &= s - 1) {
     const TreeletLeaf& l = tl.leaves[std::countr_zero(s)];
     if (l.ref != kNone)
@@ -81,13 +88,8 @@ void Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s,
       r.insert(r.end(), t_.refs.begin() + t_.first[l.node],
                t_.refs.begin() + t_.first[l.node] + t_.count[l.node]);
   }
-  std::ranges::sort(r);
-  r.erase(std::unique(r.begin(), r.end()), r.end());
-}
-
-// C_n's weight in p of a node over subset s: A(B) in the SAH, Area((S \ Q(n)) ∩ B) in EPO.
-double Reinserter::weight(const TreeletScratch& ts, std::uint32_t s) const {
-  return p_scale_sah() * ts.area[s] + p_scale_epo() * (ts.in_box[s] - ts.own[s]);
+  std::sort(r.begin() + from, r.end());
+  r.erase(std::unique(r.begin() + from, r.end()), r.end());
 }
 
 // Every subset's box, Area(Q(n)) and references as a leaf (0: it cannot be one). Its
@@ -111,22 +113,51 @@ void Reinserter::subsets(const Treelet& tl, std::uint32_t root, TreeletScratch& 
   ts.own[full] = own_[root];
   ts.in_box[full] = in_box_[root];
   for (std::uint32_t s = 1; s <= full; ++s) ts.area[s] = double(ts.box[s].area());
-  // A subset's references are counted once per triangle only where the treelet has a triangle
-  // twice (pieces from spatial splits); most have none.
   const std::uint32_t max_leaf = std::uint32_t(o_.max_leaf);
+  for (std::uint32_t s = 1; s <= full; ++s)
+    if (!one_leaf(s) && ts.refs[s] > 2 * max_leaf) ts.refs[s] = 0;
+  distinct_counts(tl, ts);
+}
+
+// A subset's references are counted once per triangle where the treelet has a triangle twice
+// (pieces from spatial splits): by bit sets over the treelet's triangles when there are at most
+// 64, else by listing each subset's.
+void Reinserter::distinct_counts(const Treelet& tl, TreeletScratch& ts) const {
+  const std::uint32_t full = (1u << tl.leaves.size()) - 1;
+  ts.triangles.clear();
   distinct_refs(tl, full, ts.triangles);
   std::uint32_t all = 0;
   for (const TreeletLeaf& l : tl.leaves)
     all += l.ref != kNone ? 1 : t_.leaf(l.node) ? t_.count[l.node] : 0;
-  const bool repeats = ts.triangles.size() < all;
+  if (ts.triangles.size() == all) return;
+  const std::vector<std::uint32_t>& tris = ts.triangles;
+  if (tris.size() > 64) {
+    std::vector<std::uint32_t> r;
+    for (std::uint32_t s = 1; s <= full; ++s)
+      if (!one_leaf(s) && ts.refs[s] > 0) {
+        r.clear();
+        distinct_refs(tl, s, r);
+        ts.refs[s] = std::uint32_t(r.size());
+      }
+    return;
+  }
+  const auto bit = [&](std::uint32_t tri) {
+    return std::uint64_t(1) << (std::ranges::lower_bound(tris, tri) - tris.begin());
+  };
+  for (std::size_t i = 0; i < tl.leaves.size(); ++i) {
+    const TreeletLeaf& l = tl.leaves[i];
+    std::uint64_t& m = ts.mask[1u << i];
+    m = 0;
+    if (l.ref != kNone) m = bit(t_.refs[l.ref]);
+    if (l.ref == kNone && t_.leaf(l.node))
+      for (std::uint32_t r = t_.first[l.node]; r < t_.first[l.node] + t_.count[l.node]; ++r)
+        m |= bit(t_.refs[r]);
+  }
   for (std::uint32_t s = 1; s <= full; ++s) {
-    if (std::popcount(s) == 1 || ts.refs[s] == 0) continue;
-    if (ts.refs[s] > 2 * max_leaf) {
-      ts.refs[s] = 0;
-    } else if (repeats) {
-      distinct_refs(tl, s, ts.triangles);
-      ts.refs[s] = std::uint32_t(ts.triangles.size());
-    }
+    const std::uint32_t low = s & (~s + 1);
+    if (s == low) continue;
+    ts.mask[s] = ts.mask[s ^ low] | ts.mask[low];
+    if (ts.refs[s] > 0) ts.refs[s] = std::uint32_t(std::popcount(ts.mask[s]));
   }
 }
 
@@ -134,30 +165,38 @@ void Reinserter::subsets(const Treelet& tl, std::uint32_t root, TreeletScratch& 
 double Reinserter::solve(int k, TreeletScratch& ts) const {
   const std::uint32_t full = (1u << k) - 1, max_leaf = std::uint32_t(o_.max_leaf);
   const double c_t = o_.cost.c_t, c_i = o_.cost.c_i;
+  // C_n's weight in p of a node over s: A(B) in the SAH, Area((S \ Q(n)) ∩ B) in EPO.
+  const double sah = p_scale_sah(), epo = p_scale_epo();
+  for (std::uint32_t s = 1; s <= full; ++s)
+    ts.weight[s] = sah * ts.area[s] + epo * (ts.in_box[s] - ts.own[s]);
   for (std::uint32_t s = 1; s <= full; ++s) {
-    const std::uint32_t low = s & (~s + 1);
-    const double w = weight(ts, s), as_leaf = c_i * ts.refs[s] * w;
-    if (s == low) {
+    const std::uint32_t low = s & (~s + 1), rest = s ^ low;
+    const double w = ts.weight[s], as_leaf = c_i * ts.refs[s] * w;
+    if (!rest) {
       // A subtree stays as it is (its terms are not counted); a leaf, or a reference as a leaf
       // of its own, costs its term.
       ts.cost[s] = ts.refs[s] ? as_leaf : 0.0;
       continue;
     }
+    // Each partition once, the lowest leaf in the first part: its other leaves are a proper
+    // subset of the rest, largest first.
+    const double* cost = ts.cost.data();
     double best = std::numeric_limits<double>::infinity();
-    // Each partition once: the part that holds the lowest leaf first.
-    for (std::uint32_t sub = (s - 1) & s; sub; sub = (sub - 1) & s) {
-      if (!(sub & low)) continue;
-      const double c = ts.cost[sub] + ts.cost[s ^ sub];
-      if (c < best) {
-        best = c;
-        ts.split[s] = sub;
-      }
+    std::uint32_t split = 0;
+    for (std::uint32_t t = (rest - 1) & rest;; t = (t - 1) & rest) {
+      const std::uint32_t first = t | low;
+      const double c = cost[first] + cost[s ^ first];
+      split = c < best ? first : split;
+      best = c < best ? c : best;
+      if (!t) break;
     }
-    ts.cost[s] = best + c_t * w;
-    if (ts.refs[s] && ts.refs[s] <= max_leaf && as_leaf < ts.cost[s]) {
-      ts.cost[s] = as_leaf;
-      ts.split[s] = 0;
+    best += c_t * w;
+    if (ts.refs[s] && ts.refs[s] <= max_leaf && as_leaf < best) {
+      best = as_leaf;
+      split = 0;
     }
+    ts.cost[s] = best;
+    ts.split[s] = split;
   }
   return ts.cost[full];
 }
@@ -182,13 +221,15 @@ Reinserter::Plan Reinserter::plan(const Treelet& tl, const TreeletScratch& ts) c
   plan.ids.insert(plan.ids.end(), tl.opened.begin(), tl.opened.end());
   const auto place = [&](const auto& self, std::uint32_t s) -> void {
     const TreeletLeaf& l = tl.leaves[std::countr_zero(s)];
-    if (std::popcount(s) == 1 && l.ref == kNone) {
+    if (one_leaf(s) && l.ref == kNone) {
       plan.nodes.push_back({.kept = l.node});
       return;
     }
-    const bool leaf = std::popcount(s) == 1 || ts.split[s] == 0;
-    plan.nodes.push_back({kNone, ts.box[s], ts.own[s], ts.in_box[s], {}, leaf});
-    if (leaf) distinct_refs(tl, s, plan.nodes.back().refs);
+    const bool leaf = one_leaf(s) || ts.split[s] == 0;
+    const auto first = std::uint32_t(plan.refs.size());
+    if (leaf) distinct_refs(tl, s, plan.refs);
+    plan.nodes.push_back({kNone, ts.box[s], ts.own[s], ts.in_box[s], first,
+                          std::uint32_t(plan.refs.size()) - first, leaf});
     if (leaf) {
       // Whole leaves of the tree collapsed into this one leave their ids.
       for (std::uint32_t m = s; m; m &= m - 1) {
@@ -210,7 +251,8 @@ Reinserter::Plan Reinserter::plan(const Treelet& tl, const TreeletScratch& ts) c
 // plans of many treelets are made in parallel and applied in order.
 std::optional<Reinserter::Plan> Reinserter::restructure(std::uint32_t root, int leaves,
                                                         TreeletScratch& ts) const {
-  const Treelet tl = treelet(root, leaves);
+  Treelet& tl = ts.treelet;
+  treelet(root, leaves, tl);
   const int k = int(tl.leaves.size());
   if (k < 3) return std::nullopt;
   subsets(tl, root, ts);
@@ -220,7 +262,7 @@ std::optional<Reinserter::Plan> Reinserter::restructure(std::uint32_t root, int 
   if (index_) {
     const std::uint32_t full = (1u << k) - 1;
     for (std::uint32_t s = 1; s < full; ++s)
-      if (std::popcount(s) > 1 || tl.leaves[std::countr_zero(s)].ref != kNone)
+      if (!one_leaf(s) || tl.leaves[std::countr_zero(s)].ref != kNone)
         ts.in_box[s] = index_->area_in(ts.box[s]);
     if (!(solve(k, ts) < current - tolerance_)) return std::nullopt;
   }
@@ -233,8 +275,7 @@ void Reinserter::apply_plan(const Plan& plan, std::uint32_t root) {
   std::size_t pos = 0, next = 0;
   const auto take = [&] {
     if (next < plan.ids.size()) return plan.ids[next++];
-    // reserve_ids() keeps an id for every node a tree of the references can have.
-    if (free_.empty()) throw std::logic_error("treelets: out of node ids");
+    if (free_.empty()) return new_id();
     const std::uint32_t id = free_.back();
     free_.pop_back();
     return id;
@@ -246,10 +287,11 @@ void Reinserter::apply_plan(const Plan& plan, std::uint32_t root) {
     t_.box[id] = pn.box;
     own_[id] = pn.own;
     in_box_[id] = pn.in_box;
-    t_.count[id] = std::uint32_t(pn.refs.size());
+    t_.count[id] = pn.count;
     if (pn.leaf) {
       t_.first[id] = std::uint32_t(t_.refs.size());
-      t_.refs.insert(t_.refs.end(), pn.refs.begin(), pn.refs.end());
+      t_.refs.insert(t_.refs.end(), plan.refs.begin() + pn.first,
+                     plan.refs.begin() + pn.first + pn.count);
     } else {
       for (int c = 0; c < 2; ++c) {
         const std::uint32_t child = self(self, false);

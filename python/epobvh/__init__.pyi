@@ -92,6 +92,7 @@ def build(
     spatial_overlap: float = ...,
     max_refs: float = ...,
     no_unsplit: bool = ...,
+    final_treelet: int = ...,
     presplit_budget: float = ...,
     presplit_priority: str = ...,
     epo_weight: str = ...,

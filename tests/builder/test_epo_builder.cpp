@@ -110,6 +110,7 @@ TEST(EpoBuilder, SpatialPriceRationsTheReferences) {
   const auto t = scene("tilted", 4000);
   BuildOptions o = epo_options(0.5);
   o.spatial_splits = true;
+  o.final_treelet = 0;  // the recursion's tree
   o.max_refs = 0;
   o.epo_depth_weight = true;  // the object-split defaults
   o.epo_min_refs = resolved_epo_min_refs(epo_options(0.5));
@@ -132,6 +133,7 @@ TEST(EpoBuilder, MaxRefsCapsTheReferences) {
   const auto t = scene("tilted", 4000);
   BuildOptions o = epo_options(0.25);
   o.spatial_splits = true;
+  o.final_treelet = 0;  // the recursion's references
   o.spatial_price = 0;
   o.max_refs = 0;
   const Bvh free = build(t, "epo", o);
@@ -198,6 +200,7 @@ TEST(EpoBuilder, SpatialSplitsRemoveTheSpanningTrianglesOverlap) {
   const double object_epo = epo(build(t, "epo", epo_options(0.5)), t).epo;
   BuildOptions o = epo_options(0.5);
   o.spatial_splits = true;
+  o.final_treelet = 0;  // the splits' tree: the final round weighs the SAH alone
   const Bvh split = build(t, "epo", o);
   EXPECT_EQ(validate(split, t), std::vector<std::string>{});
   EXPECT_GT(std::count(split.refs.begin(), split.refs.end(), big), 1);

@@ -81,6 +81,7 @@ TEST(OptionTable, DefaultsAreThoseOfBuildOptions) {
       {"spatial_overlap", num(d.spatial_overlap_threshold)},
       {"max_refs", num(d.max_refs)},
       {"no_unsplit", d.spatial_unsplit ? "false" : "true"},
+      {"final_treelet", std::to_string(d.final_treelet)},
       {"presplit_budget", num(d.presplit_budget)},
       {"presplit_priority", d.presplit_by_overlap ? "overlap" : "area"},
       {"epo_weight", d.epo_depth_weight ? (*d.epo_depth_weight ? "depth" : "plain") : "auto"},

@@ -95,6 +95,7 @@ TEST(Sbvh, UnaffordableSplitsGiveTheSahTree) {
   const auto t = scene("tilted", 3000);
   BuildOptions o = options();
   o.spatial_price = 1e6;
+  o.final_treelet = 0;
   EXPECT_TRUE(build(t, "sbvh", o) == build(t, "sah", o));
 }
 

@@ -215,5 +215,29 @@ TEST(Treelets, SameTreeForAnyThreadCountAndNoMoreReferences) {
   }
 }
 
+// The spatial builders end with one treelet round under the SAH: build() gives the recursion's
+// tree through final_treelet_round, which lowers the SAH (measured, not tracked) and drops no
+// triangle; without spatial splits the option changes nothing.
+TEST(FinalTreelet, SpatialBuildersEndWithOneSahTreeletRound) {
+  const auto t = make_builtin({"tilted", 3000, 3});
+  BuildOptions o;
+  o.spatial_splits = true;
+  BuildOptions none = o;
+  none.final_treelet = 0;
+  for (const char* builder : {"sbvh", "epo", "lookahead"}) {
+    const Bvh recursion = build(t, builder, none);
+    const Bvh last = build(t, builder, o);
+    EXPECT_TRUE(last == final_treelet_round(recursion, t, o.cost, o.final_treelet, o.max_leaf))
+        << builder;
+    EXPECT_LT(sah(last, o.cost), 0.995 * sah(recursion, o.cost)) << builder;
+    EXPECT_LE(last.refs.size(), recursion.refs.size()) << builder;
+    EXPECT_EQ(validate(last, t), std::vector<std::string>{}) << builder;
+  }
+  BuildOptions object;
+  BuildOptions object_none = object;
+  object_none.final_treelet = 0;
+  EXPECT_TRUE(build(t, "epo", object) == build(t, "epo", object_none));
+}
+
 }  // namespace
 }  // namespace epobvh

@@ -97,7 +97,8 @@ TEST(CliOptions, SpatialOptionsAreDescribedWithSpatialSplitsOnly) {
   const CliResult info = run_cli(dir, {"info", bvh});
   EXPECT_NE(info.out.find("epo max_leaf=4 min_leaf=1 bins=32 ct=1.2 ci=1 alpha=0.25 "
                           "spatial_splits=true spatial_price=1 spatial_overlap=1e-05 max_refs=2 "
-                          "no_unsplit=false presplit_budget=0 epo_weight=plain epo_min_refs=16\n"),
+                          "no_unsplit=false final_treelet=7 presplit_budget=0 epo_weight=plain "
+                          "epo_min_refs=16\n"),
             std::string::npos)
       << info.out;
 }

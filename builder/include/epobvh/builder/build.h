@@ -36,6 +36,12 @@ const std::vector<std::string>& builder_names();
 Bvh build(const std::vector<Triangle>& triangles, std::string_view builder,
           const BuildOptions& options);
 
+// What build() does after the builder's own recursion: the final treelet round of the spatial
+// builders (final_treelet), then, for a "+opt" name, reinsertion. For callers that build with a
+// builder's own function to get its statistics (build_epo).
+Bvh refine(Bvh bvh, const std::vector<Triangle>& triangles, std::string_view builder,
+           const BuildOptions& options);
+
 // Checks option ranges; throws InputError naming the option.
 void check(const BuildOptions& options);
 

@@ -33,6 +33,10 @@ struct BuildOptions {
   // again at a higher price. 0: no cap.
   double max_refs = 1.5;
   bool spatial_unsplit = true;  // no_unsplit turns SBVH reference unsplitting off
+  // With spatial splits (`sbvh`, `epo`, `lookahead`), the tree ends with one round of treelet
+  // restructuring under the SAH on treelets of this many subtrees and references (reinsertion.h);
+  // 0: none.
+  int final_treelet = 7;
   double presplit_budget = 0.0;
   bool presplit_by_overlap = true;  // presplit_priority overlap|area
   // epo_weight depth|plain; auto (unset): depth with object splits only, plain with spatial splits

@@ -110,4 +110,10 @@ ReinsertionResult optimize_reinsertion(
 // opt_schedule).
 ReinsertionOptions reinsertion_options(const BuildOptions& o);
 
+// One treelet round under the SAH alone, on treelets of `leaves` subtrees and references: the
+// last step of the spatial builders (final_treelet). The SAH needs no area queries, so it costs
+// a fraction of the build.
+Bvh final_treelet_round(const Bvh& bvh, const std::vector<Triangle>& triangles,
+                        const CostConstants& cost, int leaves, int max_leaf);
+
 }  // namespace epobvh

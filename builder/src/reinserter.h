@@ -28,6 +28,10 @@ struct Tree {
   std::uint32_t root = 0;
 
   bool leaf(std::uint32_t n) const { return count[n] > 0; }
+  // A leaf's triangles.
+  std::span<const std::uint32_t> leaf_refs(std::uint32_t n) const {
+    return {refs.data() + first[n], count[n]};
+  }
   int slot(std::uint32_t n) const { return child[parent[n]][0] == n ? 0 : 1; }
   std::uint32_t sibling(std::uint32_t n) const { return child[parent[n]][1 - slot(n)]; }
 };
@@ -166,6 +170,11 @@ class Reinserter {
     Boxf box;
     double own = 0;
   };
+  // The references a treelet leaf would bring to a leaf: 1 for a piece, a leaf's count, 0 for
+  // an inner subtree (which cannot join one).
+  std::uint32_t leaf_size(const TreeletLeaf& l) const {
+    return l.ref != kNone ? 1 : t_.leaf(l.node) ? t_.count[l.node] : 0;
+  }
   struct Treelet {
     std::vector<TreeletLeaf> leaves;
     std::vector<std::uint32_t> inner, opened;

@@ -106,8 +106,8 @@ Reinserter::Reinserter(const Bvh& bvh, const std::vector<Triangle>& triangles,
       // A reference's piece: the whole triangle, or the part in a clipped leaf box. Only EPO
       // reads Area(Q(n)).
       if (!index_) continue;
-      for (std::uint32_t r = t_.first[i]; r < t_.first[i] + t_.count[i]; ++r) {
-        const Triangle& tri = triangles[bvh.refs[r]];
+      for (std::uint32_t ref : t_.leaf_refs(i)) {
+        const Triangle& tri = triangles[ref];
         own_[i] += holds(t_.box[i], tri) ? tri.area() : clipped_area(tri, Boxd(t_.box[i]));
       }
     } else {

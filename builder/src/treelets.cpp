@@ -85,8 +85,7 @@ void Reinserter::distinct_refs(const Treelet& tl, std::uint32_t s,
     if (l.ref != kNone)
       r.push_back(t_.refs[l.ref]);
     else if (t_.leaf(l.node))
-      r.insert(r.end(), t_.refs.begin() + t_.first[l.node],
-               t_.refs.begin() + t_.first[l.node] + t_.count[l.node]);
+      r.insert(r.end(), t_.leaf_refs(l.node).begin(), t_.leaf_refs(l.node).end());
   }
   std::sort(r.begin() + from, r.end());
   r.erase(std::unique(r.begin() + from, r.end()), r.end());
@@ -101,7 +100,7 @@ void Reinserter::subsets(const Treelet& tl, std::uint32_t root, TreeletScratch& 
     const std::uint32_t rest = s & (s - 1);
     const TreeletLeaf& l = tl.leaves[std::countr_zero(s)];
     const double in_box = l.ref != kNone ? l.own : in_box_[l.node];
-    const std::uint32_t refs = l.ref != kNone ? 1 : t_.leaf(l.node) ? t_.count[l.node] : 0;
+    const std::uint32_t refs = leaf_size(l);
     ts.box[s] = rest ? join(ts.box[rest], l.box) : l.box;
     ts.own[s] = rest ? ts.own[rest] + l.own : l.own;
     ts.in_box[s] = rest ? std::max(ts.in_box[rest], in_box) : in_box;
@@ -127,8 +126,7 @@ void Reinserter::distinct_counts(const Treelet& tl, TreeletScratch& ts) const {
   ts.triangles.clear();
   distinct_refs(tl, full, ts.triangles);
   std::uint32_t all = 0;
-  for (const TreeletLeaf& l : tl.leaves)
-    all += l.ref != kNone ? 1 : t_.leaf(l.node) ? t_.count[l.node] : 0;
+  for (const TreeletLeaf& l : tl.leaves) all += leaf_size(l);
   if (ts.triangles.size() == all) return;
   const std::vector<std::uint32_t>& tris = ts.triangles;
   if (tris.size() > 64) {
@@ -150,8 +148,7 @@ void Reinserter::distinct_counts(const Treelet& tl, TreeletScratch& ts) const {
     m = 0;
     if (l.ref != kNone) m = bit(t_.refs[l.ref]);
     if (l.ref == kNone && t_.leaf(l.node))
-      for (std::uint32_t r = t_.first[l.node]; r < t_.first[l.node] + t_.count[l.node]; ++r)
-        m |= bit(t_.refs[r]);
+      for (std::uint32_t tri : t_.leaf_refs(l.node)) m |= bit(tri);
   }
   for (std::uint32_t s = 1; s <= full; ++s) {
     const std::uint32_t low = s & (~s + 1);

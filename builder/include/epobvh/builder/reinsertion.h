@@ -33,7 +33,8 @@
 
 namespace epobvh {
 
-// The largest treelet: its dynamic programme holds 2^8 subsets.
+// Treelet sizes: 3, the least with a topology to change; 8, whose dynamic programme holds 2^8
+// subsets.
 inline constexpr int kMinTreeletLeaves = 3, kMaxTreeletLeaves = 8;
 
 struct ReinsertionOptions {
